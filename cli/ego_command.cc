@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "cli/command_table.h"
+#include "cli/ego_driver_lease.h"
 #include "cli/ego_history.h"
 #include "cli/ego_settings.h"
 #include "cli/study_support.h"
@@ -229,28 +230,61 @@ void AttachCallbacks(sbo::EgoSettings& ego, const EgoRunSettings& settings,
   }
 }
 
-// The initial OLH when the study has nothing to start from (10 d points by default).
-// `run_seed` is the seed the run will have (store::CreateEgoRun derives the same).
-void DrawInitialSample(store::Connection& db, const store::StudyRecord& study,
-                       std::uint64_t run_seed, int run_ordinal, const EgoRunSettings& settings,
-                       const GlobalOptions& options) {
+// Tops the study up to the run's initial designs before the run is created (so that its
+// initial history, cut off at creation, includes them): the designs the study already holds
+// (evaluated or queued, whatever their outcome) count, the missing ones are drawn as an OLH
+// that augments them (recorded as a sample of the run). initial_samples = 0 draws nothing
+// unless the study is empty; absent (-1) means 10 d. `run_seed` is the seed the run will have
+// (store::CreateEgoRun derives the same), so a rerun after a crash draws the same designs.
+void TopUpInitialDesigns(store::Connection& db, const store::StudyRecord& study,
+                         std::uint64_t run_seed, int run_ordinal, const EgoRunSettings& settings,
+                         const GlobalOptions& options) {
   const int d = static_cast<int>(study.space.dimension());
-  const int n = settings.spec.initial_samples > 0 ? settings.spec.initial_samples : 10 * d;
-  const int ordinal = store::NextSampleOrdinal(db, study.id);
+  const std::vector<DesignVector> existing = store::StudyDesigns(db, study.id);
+  const int have = static_cast<int>(existing.size());
+  const int asked = settings.spec.initial_samples;
+  if (asked == 0 && have > 0) {
+    Progress(options,
+             fmt::format("initial designs: {} existing (initial samples 0: none drawn)", have));
+    return;
+  }
+  const int target = asked > 0 ? asked : 10 * d;
+  if (have >= target) {
+    Progress(options, fmt::format("initial designs: {} existing (the run asks for {}; none drawn)",
+                                  have, target));
+    return;
+  }
+  const int n = target - have;
   const std::uint64_t seed = DeriveSeed(run_seed, "ego-olh");
-  const sbo::OlhDesign design = sbo::OptimalLatinHypercube(n, d, seed);
   store::NewSample sample;
-  sample.generator = "olh-ese";
+  sbo::OlhDesign design;
+  if (existing.empty()) {
+    design = sbo::OptimalLatinHypercube(n, d, seed);
+    sample.generator = "olh-ese";
+  } else {
+    Eigen::MatrixXd unit(have, d);
+    for (int i = 0; i < have; ++i) {
+      const std::vector<double> u = study.space.ToUnit(existing[static_cast<std::size_t>(i)]);
+      for (int j = 0; j < d; ++j) unit(i, j) = std::clamp(u[static_cast<std::size_t>(j)], 0.0, 1.0);
+    }
+    design = sbo::AugmentLatinHypercube(unit, n, seed, sbo::OlhOptions{});
+    design.points = design.points.bottomRows(n).eval();
+    sample.generator = "olh-ese-augment";
+  }
+  const int ordinal = store::NextSampleOrdinal(db, study.id);
   sample.seed = seed;
   sample.phi_p = design.summary.phi_p;
   sample.min_distance = design.summary.min_distance;
-  sample.settings_json = nlohmann::json({{"ego_run", run_ordinal}}).dump();
+  sample.settings_json =
+      nlohmann::json({{"ego_run", run_ordinal}, {"existing", have}, {"drawn", n}}).dump();
   for (Eigen::Index i = 0; i < design.points.rows(); ++i) {
     const Eigen::VectorXd row = design.points.row(i).transpose();
     sample.points.push_back(study.space.FromUnit(std::vector<double>(row.data(), row.data() + d)));
   }
   store::RecordSampleAndEnqueue(db, study, ordinal, sample, 0);
-  Progress(options, fmt::format("initial optimal Latin hypercube of {} designs enqueued", n));
+  Progress(options,
+           fmt::format("initial designs: {} existing + {} drawn ({}, seed {:#018x})", have, n,
+                       existing.empty() ? "optimal Latin hypercube" : "OLH augment", seed));
 }
 
 std::string ModelsJson(const sbo::Proposal& p) {
@@ -265,6 +299,8 @@ std::string ModelsJson(const sbo::Proposal& p) {
 int RunEgo(GlobalOptions& options, const EgoArgs& args) {
   store::Connection db = OpenStore(options);
   const store::StudyRecord study = store::LoadStudy(db, args.study);
+  // One driver per study: a second `ego run` or `ego resume` stops here, naming the first.
+  EgoDriverLease driver(options.db_path, study.id, study.name);
   problem::ResolvedStudy resolved = ResolveStoredStudy(study);
   const problem::StudySpec spec =
       problem::ParseStudySpec(study.spec_text, study.name, study.spec_dir);
@@ -296,17 +332,11 @@ int RunEgo(GlobalOptions& options, const EgoArgs& args) {
                       "continues it",
                       study.name, latest->ordinal, study.name));
     }
-    // A study with nothing to start from gets its initial OLH before the run is created, so that
-    // the run's initial history (its cut-off) includes it.
-    store::Statement count = db.Prepare("SELECT count(*) FROM evaluation WHERE study_id = ?");
-    count.Bind(1, study.id);
-    count.Step();
-    const bool needs_sample = count.Int(0) == 0;
-    if (needs_sample) {
+    {
       const int ordinal = static_cast<int>(store::ListEgoRuns(db, study.id).size());
-      DrawInitialSample(db, study,
-                        DeriveSeed(study.seed, "ego", static_cast<std::uint64_t>(ordinal)), ordinal,
-                        settings, options);
+      TopUpInitialDesigns(db, study,
+                          DeriveSeed(study.seed, "ego", static_cast<std::uint64_t>(ordinal)),
+                          ordinal, settings, options);
     }
     run = store::CreateEgoRun(db, study, settings.ToJson().dump());
     Progress(options, fmt::format("run {} of study '{}' (seed {:#018x})", run.ordinal, study.name,
@@ -321,6 +351,7 @@ int RunEgo(GlobalOptions& options, const EgoArgs& args) {
   worker.quiet = true;
   std::vector<int> claimers;
   if (args.jobs > 0) claimers = StartBackgroundClaimers(worker);
+  driver.StartRenewing();
   struct Cleanup {
     std::vector<int>& pids;
     ~Cleanup() { StopBackgroundClaimers(pids); }
@@ -341,6 +372,7 @@ int RunEgo(GlobalOptions& options, const EgoArgs& args) {
   const bool pareto = settings.MultiObjective() && !settings.WeightedSum();
 
   std::string stop_reason, stop_message;
+  bool warned_few_points = false;
   while (true) {
     std::vector<store::EgoIterationRecord> iterations = store::LoadEgoIterations(db, run.id);
     if (!iterations.empty() && iterations.back().state != "evaluated") {
@@ -406,6 +438,16 @@ int RunEgo(GlobalOptions& options, const EgoArgs& args) {
       proposal = sbo::ProposeBatch(DecisionHistory(history, settings, resolved), ego, seed);
     }
     MaybeCrash("proposing", k);
+    const int usable = static_cast<int>(proposal.fit_rows.size());
+    const int needed = static_cast<int>(study.space.dimension()) + 1;
+    if (usable < needed && !warned_few_points) {
+      Progress(options,
+               fmt::format("warning: iteration {}: the models have {} usable design(s) for {} "
+                           "variables (at least {} needed for a meaningful fit); run `rotorstudy "
+                           "sample {} --olh N --augment` and a worker, or start with --initial N",
+                           k, usable, needed - 1, needed, study.name));
+      warned_few_points = true;
+    }
     if (!pareto && sbo::ProposalExpectedImprovementSmall(
                        rules, records, proposal.max_expected_improvement,
                        proposal.response_range.size() ? proposal.response_range[0] : 0.0)) {
@@ -556,7 +598,9 @@ void SetupEgo(CLI::App& command, GlobalOptions& options) {
       sub->add_option("--max-evaluations", args->overrides.max_evaluations,
                       "evaluations at most, initial sample included");
       sub->add_option("--initial", args->overrides.initial_samples,
-                      "OLH size when the study has no evaluation (default 10 d)");
+                      "initial designs: the study is topped up to N by an augmenting OLH "
+                      "(default: the spec's initial_samples, else 10 d; 0: use what it holds)")
+          ->check(CLI::Range(0, 100000));
       sub->add_option("--variant", args->overrides.variant, "weif | ei | ga-updating");
       sub->add_option("--w-schedule", args->overrides.w_schedule,
                       "WEIF weights, each until an iteration fails to improve")

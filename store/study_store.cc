@@ -228,12 +228,18 @@ std::vector<StudyProgress> ListStudies(Connection& connection) {
   return out;
 }
 
-std::string PointIdentity(const std::string& evaluator_identity, const Condition& condition,
-                          const std::string& fidelity, const DesignVector& x) {
+std::string PointIdentityFromCanonical(const std::string& evaluator_identity,
+                                       const std::string& condition_canonical,
+                                       const std::string& fidelity, const DesignVector& x) {
   std::string text =
-      evaluator_identity + "\n" + condition.Canonical() + "\nfidelity:" + fidelity + "\n";
+      evaluator_identity + "\n" + condition_canonical + "\nfidelity:" + fidelity + "\n";
   for (std::size_t i = 0; i < x.size(); ++i) text += (i ? "," : "") + FormatExact(x[i]);
   return Sha256Hex(text);
+}
+
+std::string PointIdentity(const std::string& evaluator_identity, const Condition& condition,
+                          const std::string& fidelity, const DesignVector& x) {
+  return PointIdentityFromCanonical(evaluator_identity, condition.Canonical(), fidelity, x);
 }
 
 DesignVector LoadPoint(Connection& connection, std::int64_t point_id) {
@@ -430,6 +436,23 @@ std::vector<DesignVector> SampledPoints(Connection& connection, std::int64_t stu
   std::vector<std::int64_t> ids;
   while (s.Step()) ids.push_back(s.Int(0));
   for (std::int64_t id : ids) out.push_back(LoadPoint(connection, id));
+  return out;
+}
+
+std::vector<DesignVector> StudyDesigns(Connection& connection, std::int64_t study_id) {
+  Statement s = connection.Prepare(
+      "SELECT point_id FROM evaluation WHERE study_id = ? ORDER BY evaluation_id");
+  s.Bind(1, study_id);
+  std::vector<std::int64_t> ids;
+  while (s.Step()) ids.push_back(s.Int(0));
+  std::vector<DesignVector> out;
+  std::set<std::string> seen;
+  for (std::int64_t id : ids) {
+    DesignVector x = LoadPoint(connection, id);
+    std::string key;
+    for (double v : x.values()) key += FormatExact(v) + ",";
+    if (seen.insert(key).second) out.push_back(std::move(x));
+  }
   return out;
 }
 

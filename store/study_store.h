@@ -84,6 +84,10 @@ std::vector<StudyProgress> ListStudies(Connection& connection);
 // Content address of a design point (see migrations/0001_initial.sql).
 std::string PointIdentity(const std::string& evaluator_identity, const Condition& condition,
                           const std::string& fidelity, const DesignVector& x);
+// The same from the condition's canonical text (design_point.condition_text).
+std::string PointIdentityFromCanonical(const std::string& evaluator_identity,
+                                       const std::string& condition_canonical,
+                                       const std::string& fidelity, const DesignVector& x);
 DesignVector LoadPoint(Connection& connection, std::int64_t point_id);
 // The design point of x at `condition` for the study's evaluator and fidelity, created (with its
 // values) when new; inside the caller's transaction. Returns its point_id.
@@ -143,6 +147,9 @@ int NextSampleOrdinal(Connection& connection, std::int64_t study_id);
 std::vector<SampleRecord> ListSamples(Connection& connection, std::int64_t study_id);
 // Every point of every sample of the study, in sample then position order.
 std::vector<DesignVector> SampledPoints(Connection& connection, std::int64_t study_id);
+// The distinct design vectors of the study's evaluations (any status, any condition: a design
+// enqueued at two conditions counts once), in the order of their first evaluation.
+std::vector<DesignVector> StudyDesigns(Connection& connection, std::int64_t study_id);
 
 // Convert between the unsigned seeds of the engine and SQLite's signed integers (bit pattern).
 inline std::int64_t SeedToSql(std::uint64_t seed) { return static_cast<std::int64_t>(seed); }

@@ -1,5 +1,6 @@
 rotorstudy_test(cli_ego_test SOURCES ego_test.cc LIBS rotorstudy_store rotorstudy_engine SQLite::SQLite3 LABELS fast)
+rotorstudy_test(cli_ego_initial_sample_test SOURCES initial_sample_test.cc LIBS rotorstudy_store rotorstudy_engine SQLite::SQLite3 LABELS fast)
 rotorstudy_test(cli_ego_resume_test SOURCES ego_resume_test.cc LIBS rotorstudy_store rotorstudy_engine SQLite::SQLite3 LABELS slow)
-foreach(t cli_ego_test cli_ego_resume_test)
+foreach(t cli_ego_test cli_ego_initial_sample_test cli_ego_resume_test)
   add_dependencies(${t} rotorstudy)
 endforeach()

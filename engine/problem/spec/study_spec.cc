@@ -249,7 +249,8 @@ void ReadEgo(const SpecReader& reader, const toml::table& ego, EgoSpec* out) {
     }
     return static_cast<int>(v);
   };
-  out->initial_samples = integer("initial_samples", 0, 100000, out->initial_samples);
+  if (ego.contains("initial_samples"))
+    out->initial_samples = integer("initial_samples", 0, 100000, 0);
   out->batch = integer("batch", 1, 1000, out->batch);
   out->max_iterations = integer("max_iterations", 0, 100000, out->max_iterations);
   out->max_evaluations = integer("max_evaluations", 0, 100000000, out->max_evaluations);

@@ -29,8 +29,11 @@ struct CommandSpec {
 // The [ego] section: settings of `rotorstudy ego run` (docs/spec.md). Flags of the command
 // override them; the resolved settings are frozen with each run.
 struct EgoSpec {
-  int initial_samples = 0;  // OLH size when the study has no evaluation; 0: 10 d
-  int batch = 1;            // Np, designs per iteration
+  // Designs the run starts from: `ego run` tops the study up to this many with an augmenting
+  // OLH. -1 (key absent): 10 d; 0: no top-up, start from what the study holds (an empty study
+  // still gets 10 d).
+  int initial_samples = -1;
+  int batch = 1;                                // Np, designs per iteration
   std::vector<double> w_schedule = {0.2, 0.8};  // stages, each until an iteration fails to improve
   std::string schedule;                         // "" or "chapter9" (2 iterations at 0.2, then 0.8)
   std::string variant = "weif";                 // weif | ei | ga-updating

@@ -1,0 +1,64 @@
+// See ego_driver_lease.h.
+#include "cli/ego_driver_lease.h"
+
+#include <errno.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <cstdio>
+
+#include "cli/study_support.h"
+
+namespace rotorstudy::cli {
+namespace {
+
+// A holder on this host whose process no longer exists (kill(pid, 0) fails with ESRCH).
+bool ProcessGone(const store::DriverIdentity& holder) {
+  return holder.pid > 0 && kill(static_cast<pid_t>(holder.pid), 0) != 0 && errno == ESRCH;
+}
+
+}  // namespace
+
+EgoDriverLease::EgoDriverLease(const std::string& db_path, std::int64_t study_id,
+                               const std::string& study_name)
+    : db_(store::Connection::Open(db_path)),
+      study_id_(study_id),
+      me_{HostName(), static_cast<std::int64_t>(getpid())} {
+  store::AcquireEgoDriver(db_, study_id_, study_name, me_, kLeaseSeconds, ProcessGone);
+}
+
+void EgoDriverLease::StartRenewing() {
+  if (!thread_.joinable()) thread_ = std::thread([this] { Loop(); });
+}
+
+EgoDriverLease::~EgoDriverLease() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    quit_ = true;
+  }
+  wake_.notify_all();
+  if (thread_.joinable()) thread_.join();
+  try {
+    store::ReleaseEgoDriver(db_, study_id_, me_);
+  } catch (const std::exception&) {
+    // The lease then expires by itself.
+  }
+}
+
+void EgoDriverLease::Loop() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  while (!quit_) {
+    wake_.wait_for(lock, std::chrono::duration<double>(kLeaseSeconds / 3.0));
+    if (quit_) break;
+    try {
+      if (!store::RenewEgoDriver(db_, study_id_, me_, kLeaseSeconds)) {
+        std::fprintf(stderr,
+                     "rotorstudy: ego: the driver lease was taken over by another driver\n");
+      }
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "rotorstudy: ego: driver lease renewal failed: %s\n", e.what());
+    }
+  }
+}
+
+}  // namespace rotorstudy::cli
