@@ -5,6 +5,7 @@
 
 #include "engine/core/errors.h"
 #include "store/fault_injection.h"
+#include "store/migration_code.h"
 #include "store/migrations.h"
 #include "store/optimization_store.h"
 #include "store/views.h"
@@ -29,6 +30,30 @@ static bool HasForeignTables(Connection& connection) {
   return tables.Int(0) > 0;
 }
 
+// Applies one migration's SQL and the code that goes with it, inside the caller's transaction.
+static void ApplyMigration(Connection& connection, const Migration& migration) {
+  try {
+    connection.Exec(migration.sql);
+    RunMigrationCode(connection, migration.version);
+  } catch (const StoreError& e) {
+    throw StoreError(fmt::format("migration {} failed: {}", migration.name, e.what()));
+  }
+  connection.Exec(fmt::format("PRAGMA user_version = {}", migration.version));
+}
+
+// A new, empty file gets the whole schema in one transaction under the write lock, so that a
+// process starting at the same moment sees either no schema (and waits for the lock) or all of
+// it, never an intermediate version. Returns false when another process had created it first.
+static bool CreateSchema(Connection& connection) {
+  FaultScope scope("migrate");
+  Transaction tx(connection);
+  if (SchemaVersion(connection) != 0 || HasForeignTables(connection)) return false;
+  for (const Migration& migration : EmbeddedMigrations()) ApplyMigration(connection, migration);
+  RebuildAllViews(connection);
+  tx.Commit();
+  return true;
+}
+
 UpgradeSummary Upgrade(Connection& connection) {
   if (connection.read_only()) throw StoreError("cannot upgrade a database opened read-only");
   UpgradeSummary summary;
@@ -45,6 +70,11 @@ UpgradeSummary Upgrade(Connection& connection) {
         "'{}' is an SQLite database but not a rotorstudy store (user_version 0 with tables)",
         connection.path()));
   }
+  if (summary.from_version == 0 && CreateSchema(connection)) {
+    summary.applied = static_cast<int>(EmbeddedMigrations().size());
+    summary.to_version = SchemaVersion(connection);
+    return summary;
+  }
   {
     FaultScope scope("migrate");
     for (const Migration& migration : EmbeddedMigrations()) {
@@ -55,12 +85,7 @@ UpgradeSummary Upgrade(Connection& connection) {
         throw SchemaVersionError(
             fmt::format("migration {} cannot follow schema version {}", migration.name, current));
       }
-      try {
-        connection.Exec(migration.sql);
-      } catch (const StoreError& e) {
-        throw StoreError(fmt::format("migration {} failed: {}", migration.name, e.what()));
-      }
-      connection.Exec(fmt::format("PRAGMA user_version = {}", migration.version));
+      ApplyMigration(connection, migration);
       RebuildAllViews(connection);
       tx.Commit();
       ++summary.applied;
@@ -85,7 +110,10 @@ void EnsureCurrentSchema(Connection& connection) {
       throw NotFoundError(
           fmt::format("'{}' is not a rotorstudy database (empty)", connection.path()));
     }
-    Upgrade(connection);
+    // Created here, or by a concurrent process while this one waited for the lock: either way
+    // the file now holds a complete schema of some version, checked as any other.
+    CreateSchema(connection);
+    EnsureCurrentSchema(connection);
     return;
   }
   if (version == 0) {

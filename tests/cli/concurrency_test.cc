@@ -144,4 +144,71 @@ TEST_F(ConcurrencyCli, SigtermFinishesTheCurrentEvaluationAndStops) {
   EXPECT_GE(db.Int("SELECT count(*) FROM evaluation_attempt WHERE outcome = 'released'"), 1);
 }
 
+// Issue 10, item 4: the schema of a new file is created once, under one lock, whoever comes
+// first; the others wait and then see all of it.
+TEST_F(ConcurrencyCli, TwoCreatesAndAWorkerOnANewFileAllSucceed) {
+  for (int trial = 0; trial < 10; ++trial) {
+    for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(db_ + suffix);
+    const pid_t a =
+        Spawn({"study", "create", "--spec", Example("branin.toml")}, dir_.File("create-a.err"));
+    const pid_t b =
+        Spawn({"study", "create", "--spec", Example("hartmann6.toml")}, dir_.File("create-b.err"));
+    const pid_t w = Spawn({"worker", "--until-idle", "--quiet"}, dir_.File("worker.err"));
+    EXPECT_EQ(Wait(a), 0) << "trial " << trial << ": " << Slurp(dir_.File("create-a.err"));
+    EXPECT_EQ(Wait(b), 0) << "trial " << trial << ": " << Slurp(dir_.File("create-b.err"));
+    EXPECT_EQ(Wait(w), 0) << "trial " << trial << ": " << Slurp(dir_.File("worker.err"));
+    Db db(db_);
+    EXPECT_EQ(db.Int("SELECT count(*) FROM study"), 2) << "trial " << trial;
+    EXPECT_EQ(db.IntegrityCheck(), "ok") << "trial " << trial;
+  }
+}
+
+// Issue 10, item 4: a second EGO driver on a study refuses at once, naming the first; a driver
+// killed with kill -9 leaves a lock that `ego resume` takes over at once.
+TEST_F(ConcurrencyCli, ASecondEgoDriverRefusesAndAKilledOneIsTakenOver) {
+  const std::string spec = WriteFile("slow.toml", R"([study]
+name = "slow"
+seed = 3
+[problem]
+kind = "command"
+argv = ["python3", "-c", 'import json, sys, time; d = json.load(sys.stdin); time.sleep(0.3); print(json.dumps({"y": (d["x"][0] - 0.3) ** 2}))']
+[[design_variables]]
+name = "u"
+lower = 0.0
+upper = 1.0
+[[outputs]]
+name = "y"
+[ego]
+initial_samples = 6
+batch = 2
+max_iterations = 2
+)");
+  MustSucceed(Rs({"study", "create", "--spec", spec}));
+  const pid_t first = Spawn({"ego", "run", "slow", "--jobs", "1"}, dir_.File("first.err"));
+  // Wait (bounded) until the first driver holds the lock.
+  for (int i = 0; i < 600 && Db(db_).Int("SELECT count(*) FROM ego_driver") == 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_EQ(Db(db_).Int("SELECT count(*) FROM ego_driver"), 1);
+  for (int i = 0; i < 600 && Db(db_).Int("SELECT count(*) FROM ego_run") == 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  for (const char* verb : {"run", "resume"}) {
+    const RunResult second = Rs({"ego", verb, "slow"});
+    EXPECT_EQ(second.exit_code, 1) << verb << ": " << second.err;
+    EXPECT_NE(second.err.find("is being driven by another `rotorstudy ego` process (pid " +
+                              std::to_string(first)),
+              std::string::npos)
+        << verb << ": " << second.err;
+  }
+  kill(first, SIGKILL);
+  Wait(first);
+  const RunResult resumed = Rs({"ego", "resume", "slow", "--jobs", "1"});
+  EXPECT_EQ(resumed.exit_code, 0) << resumed.err;
+  Db db(db_);
+  EXPECT_EQ(db.Int("SELECT count(*) FROM ego_driver"), 0);  // released at the end
+  EXPECT_EQ(db.Text("SELECT state FROM ego_run"), "stopped");
+  // Only one driver ever recorded iterations: no duplicate, none missing.
+  EXPECT_EQ(db.Int("SELECT count(*) FROM ego_iteration"),
+            db.Int("SELECT max(iteration) + 1 FROM ego_iteration"));
+}
+
 }  // namespace rotorstudy::testing

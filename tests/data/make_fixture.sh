@@ -36,6 +36,20 @@ rs study create --spec "$work/failing.toml"
 rs enqueue failing --point 0.5
 rs worker --until-idle
 rs enqueue branin --point 1,2
+# The same program declared three ways (variables a, b; b, a; an extra output h): before schema 6
+# their evaluator identities were equal, so the second and third got the first one's result.
+for variant in "order-ab:a:b:f" "order-ba:b:a:f" "extra-h:a:b:f,h"; do
+  IFS=: read -r name first second outputs <<<"$variant"
+  {
+    printf '[study]\nname = "%s"\nseed = 1\n[problem]\nkind = "command"\nworking_directory = "/"\n' "$name"
+    printf '%s\n' "argv = [\"python3\", \"-c\", 'import json, sys; v = json.load(sys.stdin)[\"variables\"]; print(json.dumps({\"f\": v[\"a\"]}))']"
+    printf '[[design_variables]]\nname = "%s"\nlower = 0.0\nupper = 1.0\n' "$first" "$second"
+    for output in ${outputs//,/ }; do printf '[[outputs]]\nname = "%s"\n' "$output"; done
+  } >"$work/$name.toml"
+  rs study create --spec "$work/$name.toml"
+  rs enqueue "$name" --point 0.25,0.75
+  rs worker --until-idle
+done
 version=$(sqlite3 "$db" "PRAGMA user_version")
 sqlite3 "$db" "PRAGMA wal_checkpoint(TRUNCATE); VACUUM;"
 cp "$db" "$here/schema_v${version}.db"

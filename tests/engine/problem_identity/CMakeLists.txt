@@ -1,0 +1,1 @@
+rotorstudy_test(problem_identity_test SOURCES identity_test.cc LIBS rotorstudy_engine_problem LABELS fast)
