@@ -366,7 +366,7 @@ int RunEgo(GlobalOptions& options, const EgoArgs& args) {
     accounted = now;
   };
 
-  WaitForStudy(db, study, options, "initial designs", args.jobs);
+  WaitForStudy(db, study, options, "initial sample", args.jobs);
   const sbo::WeightSchedule schedule = MakeSchedule(settings);
   const sbo::StoppingRules rules = MakeStoppingRules(settings);
   const bool pareto = settings.MultiObjective() && !settings.WeightedSum();

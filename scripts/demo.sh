@@ -3,12 +3,22 @@
 # (./rotorstudy.db, or $ROTORSTUDY_DB): a benchmark study, a study of an external program and a
 # rotor-blade study (configuration 2: sections, beam FE, rotating modes, cheap constraints), each
 # sampled by an optimal Latin hypercube, drained by two worker processes, then queried and
-# exported. Running it again augments the samples instead of starting over.
+# exported; surrogates, one-shot optimization and Sobol indices of Hartmann 6; EGO on Branin, ZDT1
+# and a rotor study. Running it again augments the samples instead of starting over.
+#
+# Environment:
+#   ROTORSTUDY_DB     the database (default ./rotorstudy.db)
+#   DEMO_OUT          where the CSV and SVG files go (default ./demo-output)
+#   BUILD_DIR         the build folder, absolute or relative to the repository (default build)
+#   DEMO_SKIP_SETUP=1 skip the package install and the build, and use the binary in BUILD_DIR
+#                     as it is (the `demo` ctest runs the demo this way on the suite's build)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-./scripts/bootstrap.sh
-./scripts/build.sh
-rs() { "./${BUILD_DIR:-build}/cli/rotorstudy" "$@"; }
+if [[ "${DEMO_SKIP_SETUP:-0}" != 1 ]]; then
+  ./scripts/bootstrap.sh
+  ./scripts/build.sh
+fi
+rs() { "${BUILD_DIR:-build}/cli/rotorstudy" "$@"; }
 out=${DEMO_OUT:-demo-output}
 mkdir -p "$out"
 

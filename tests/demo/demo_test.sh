@@ -1,0 +1,117 @@
+#!/usr/bin/env bash
+# Runs scripts/demo.sh (DEMO_SKIP_SETUP=1: the suite's build, no package install) on a new
+# temporary database and output folder, checks what it created, runs it a second time on the
+# same database and checks that the second run augmented instead of failing or duplicating.
+# Usage: demo_test.sh SOURCE_DIR BUILD_DIR
+set -euo pipefail
+src=$1
+build=$2
+work=$(mktemp -d "${TMPDIR:-/tmp}/rotorstudy-demo-XXXXXX")
+trap 'rm -rf "$work"' EXIT
+export ROTORSTUDY_DB=$work/demo.db DEMO_OUT=$work/out DEMO_SKIP_SETUP=1 BUILD_DIR=$build
+rs() { "$build/cli/rotorstudy" "$@"; }
+failures=0
+fail() {
+  echo "demo_test: FAILED: $*" >&2
+  failures=$((failures + 1))
+}
+sql() { sqlite3 -batch -noheader "$ROTORSTUDY_DB" "$1"; }
+expect() {  # expect WHAT SQL VALUE
+  local got
+  got=$(sql "$2")
+  [[ "$got" == "$3" ]] || fail "$1: expected $3, got '$got' ($2)"
+}
+count() {  # evaluations of a study with a status (2 done, 3 failed, ...), or all with 'all'
+  local where="s.name = '$1'"
+  [[ "$2" == all ]] || where="$where AND e.status = $2"
+  sql "SELECT count(*) FROM evaluation e JOIN study s USING (study_id) WHERE $where"
+}
+
+run_demo() {  # run_demo LOG
+  local start=$SECONDS
+  if ! bash "$src/scripts/demo.sh" >"$1" 2>&1; then
+    tail -n 40 "$1" >&2
+    fail "scripts/demo.sh exited non-zero (log above)"
+    exit 1
+  fi
+  echo "demo_test: scripts/demo.sh took $((SECONDS - start)) s" >&2
+}
+
+check_common() {  # check_common RUN
+  local run=$1 study
+  for study in hartmann6 sphere-command config2-structure branin-ego zdt1-ego demo-rotor-ego; do
+    expect "run $run: study $study exists" "SELECT count(*) FROM study WHERE name = '$study'" 1
+    [[ $(count "$study" all) -gt 0 ]] || fail "run $run: $study has no evaluation"
+    [[ $(count "$study" all) == $(count "$study" 2) ]] ||
+      fail "run $run: $study has evaluations that are not done: $(count "$study" all) in all, $(count "$study" 2) done"
+  done
+  expect "run $run: no duplicate evaluation" \
+    "SELECT count(*) FROM (SELECT 1 FROM evaluation GROUP BY study_id, point_id HAVING count(*) > 1)" 0
+  for f in fan.svg hartmann6.csv zdt1_front.svg; do
+    [[ -s "$DEMO_OUT/$f" ]] || fail "run $run: $DEMO_OUT/$f is missing or empty"
+  done
+  grep -q '<svg' "$DEMO_OUT/fan.svg" || fail "run $run: fan.svg is not SVG"
+  grep -q '<svg' "$DEMO_OUT/zdt1_front.svg" || fail "run $run: zdt1_front.svg is not SVG"
+  head -n 1 "$DEMO_OUT/hartmann6.csv" | grep -q 'x1' || fail "run $run: hartmann6.csv has no header"
+  # Every EGO run stopped, for a reason the demo's settings lead to.
+  expect "run $run: every EGO run stopped" "SELECT count(*) FROM ego_run WHERE state <> 'stopped'" 0
+  expect "run $run: demo-rotor-ego stops after its two iterations" \
+    "SELECT group_concat(stop_reason) FROM ego_run JOIN study USING (study_id) WHERE name = 'demo-rotor-ego'" \
+    "$(printf 'max_iterations%.0s,' $(seq "$run") | sed 's/,$//')"
+  local reason
+  for study in branin-ego zdt1-ego; do
+    reason=$(sql "SELECT stop_reason FROM ego_run JOIN study USING (study_id) WHERE name = '$study' ORDER BY ordinal DESC LIMIT 1")
+    case "$reason" in
+      no_improvement | schedule_exhausted | max_iterations | small_expected_improvement) ;;
+      *) fail "run $run: $study stopped for '$reason'" ;;
+    esac
+  done
+  # Each EGO run's proposals were all enqueued and evaluated.
+  expect "run $run: every EGO proposal was evaluated" \
+    "SELECT count(*) FROM ego_proposal p LEFT JOIN evaluation e USING (evaluation_id) WHERE e.status IS NOT 2" 0
+  # The rotor study: the baseline and the OLH of 12; forward flight ran where the cheap
+  # constraints allowed it.
+  expect "run $run: the rotor baseline was evaluated once" \
+    "SELECT count(*) FROM evaluation e JOIN study s USING (study_id) WHERE s.name = 'demo-rotor-ego' AND e.origin = 'enqueue'" 1
+  [[ $(sql "SELECT count(*) FROM v_evaluations_demo_rotor_ego WHERE j_v IS NOT NULL") -ge 2 ]] ||
+    fail "run $run: fewer than two rotor designs with a forward-flight j_v"
+}
+
+run_demo "$work/run1.log"
+check_common 1
+expect "run 1: hartmann6 sample" "SELECT sum(size) FROM sample JOIN study USING (study_id) WHERE name = 'hartmann6'" 60
+expect "run 1: sphere-command evaluations" "SELECT count(*) FROM evaluation JOIN study USING (study_id) WHERE name = 'sphere-command'" 60
+expect "run 1: config2-structure evaluations (60 + baseline)" "SELECT count(*) FROM evaluation JOIN study USING (study_id) WHERE name = 'config2-structure'" 61
+expect "run 1: a fit and its GSA-reduced refit, one optimization, one sensitivity run" \
+  "SELECT (SELECT count(*) FROM surrogate_fit) || ',' || (SELECT count(*) FROM optimization_run) || ',' || (SELECT count(*) FROM sensitivity_run)" "2,1,1"
+expect "run 1: one EGO run per EGO study" "SELECT count(*) FROM ego_run" 3
+expect "run 1: the EGO runs stopped as the demo says" \
+  "SELECT group_concat(name || ':' || stop_reason, ' ') FROM (SELECT s.name, r.stop_reason FROM ego_run r JOIN study s USING (study_id) ORDER BY s.name)" \
+  "branin-ego:schedule_exhausted demo-rotor-ego:max_iterations zdt1-ego:max_iterations"
+first_rotor=$(count demo-rotor-ego all)
+first_branin=$(count branin-ego all)
+
+run_demo "$work/run2.log"
+check_common 2
+grep -q "exists: augmenting its sample with 20 more points" "$work/run2.log" ||
+  fail "run 2 did not say it augments"
+expect "run 2: hartmann6 sample augmented" "SELECT sum(size) FROM sample JOIN study USING (study_id) WHERE name = 'hartmann6'" 80
+expect "run 2: sphere-command augmented" "SELECT count(*) FROM evaluation JOIN study USING (study_id) WHERE name = 'sphere-command'" 80
+expect "run 2: config2-structure augmented (80 + baseline)" "SELECT count(*) FROM evaluation JOIN study USING (study_id) WHERE name = 'config2-structure'" 81
+expect "run 2: the augmenting samples are marked so" \
+  "SELECT count(*) FROM sample WHERE generator = 'olh-ese-augment'" 3
+expect "run 2: a second EGO run per EGO study" "SELECT count(*) FROM ego_run" 6
+expect "run 2: the second EGO runs drew no initial sample" \
+  "SELECT count(*) FROM sample WHERE settings LIKE '%\"ego_run\": 1%' OR settings LIKE '%\"ego_run\":1%'" 0
+[[ $(count demo-rotor-ego all) -gt $first_rotor ]] || fail "run 2: the rotor EGO added no design"
+[[ $(count branin-ego all) -ge $first_branin ]] || fail "run 2: branin-ego lost designs"
+expect "run 2: still one baseline" \
+  "SELECT count(*) FROM evaluation e JOIN study s USING (study_id) WHERE s.name = 'demo-rotor-ego' AND e.origin = 'enqueue'" 1
+
+if [[ $failures -gt 0 ]]; then
+  echo "demo_test: $failures check(s) failed; logs: first run, then second" >&2
+  tail -n 30 "$work/run1.log" >&2
+  tail -n 30 "$work/run2.log" >&2
+  exit 1
+fi
+echo "demo_test: all checks passed"
