@@ -3,6 +3,9 @@
 // nothing is half-written and the worker carries on.
 #include <gtest/gtest.h>
 
+#include <iterator>
+#include <nlohmann/json.hpp>
+
 #include "tests/cli/cli_fixture.h"
 
 namespace rotorstudy::testing {
@@ -109,6 +112,104 @@ TEST_F(CommandCli, EvalReportsAFailureWithExitCodeOne) {
       RunBinary({"eval", "--spec", Spec("garbage", "echo nope"), "--design", "0.5"});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.out.find("malformed output"), std::string::npos) << r.out;
+}
+
+// A program whose output depends on t: output no parser may crash on, then an ordinary one.
+// Each bad output fails its evaluation once, with the reason; the worker survives every one of
+// them and evaluates the next.
+class CommandOutputCli : public CommandCli {
+ protected:
+  std::string ModelSpec(const std::string& name) {
+    WriteFile("model.py", R"(import json, sys
+t = json.load(sys.stdin)["variables"]["t"]
+out = sys.stdout.buffer
+if t == 0.1:
+    out.write(b"[" * 100000 + b"]" * 100000)
+elif t == 0.2:
+    out.write(b'{"y": 1e999}')
+elif t == 0.3:
+    out.write(b'{"failed": "temperature 30\xb0C too high"}')
+elif t == 0.4:
+    out.write(b'{"y": 1, "detail": {"caf\xe9": 1}}')
+elif t == 0.5:
+    out.write(b'{"y": 1}\x00\x00')
+elif t == 0.6:
+    out.write(b'{"y": 1, "detail": ' + b"[" * 65 + b"]" * 65 + b"}")
+elif t == 0.7:
+    out.write(b'{"y": ' + b"9" * 400 + b"}")
+else:
+    out.write(b'{"y": 7, "detail": {"note": "caf\xc3\xa9 \\u0000"}}')
+)");
+    return WriteFile(name + ".toml", "[study]\nname = \"" + name +
+                                         "\"\nseed = 1\n[problem]\nkind = \"command\"\n"
+                                         "argv = [\"python3\", \"model.py\"]\n"
+                                         "[[design_variables]]\nname = \"t\"\nlower = 0.0\n"
+                                         "upper = 1.0\n[[outputs]]\nname = \"y\"\n");
+  }
+};
+
+struct OutputCase {
+  const char* t;
+  const char* expected;
+};
+
+const std::vector<OutputCase> kBadOutputs = {
+    {"0.1", "nested deeper than 64 levels"},
+    {"0.2", "outside the range of a double"},
+    {"0.3", "not UTF-8"},
+    {"0.4", "not UTF-8"},
+    {"0.5", "NUL byte"},
+    {"0.6", "nested deeper than 64 levels"},
+    {"0.7", "outside the range of a double"},
+};
+
+TEST_F(CommandOutputCli, BadOutputFailsOnceWithItsReasonAndTheWorkerCarriesOn) {
+  MustSucceed(Rs({"study", "create", "--spec", ModelSpec("bad")}));
+  for (const auto& c : kBadOutputs) MustSucceed(Rs({"enqueue", "bad", "--point", c.t}));
+  MustSucceed(Rs({"enqueue", "bad", "--point", "0.9"}));
+  const RunResult worker = Rs({"worker", "--until-idle", "--quiet"});
+  EXPECT_EQ(worker.exit_code, 0) << worker.err;
+  EXPECT_NE(worker.out.find("1 done, 7 failed"), std::string::npos) << worker.out;
+  Db db(db_);
+  for (const auto& c : kBadOutputs) {
+    const std::string where = " FROM v_evaluations_bad WHERE t = " + std::string(c.t);
+    EXPECT_EQ(db.Text("SELECT status" + where), "failed") << c.t;
+    const std::string error = db.Text("SELECT error" + where);
+    EXPECT_NE(error.find(c.expected), std::string::npos) << c.t << ": " << error;
+    EXPECT_EQ(db.Int("SELECT attempts" + where), 1) << c.t;
+  }
+  // Exactly one attempt each, and it is the failure (not an error, not an expired lease).
+  EXPECT_EQ(db.Column("SELECT outcome || ' ' || count(*) FROM evaluation_attempt GROUP BY outcome "
+                      "ORDER BY outcome"),
+            "done 1\nfailed 7\n");
+  EXPECT_EQ(db.Real("SELECT y FROM v_evaluations_bad WHERE t = 0.9"), 7.0);
+  EXPECT_EQ(db.Text("SELECT detail_json FROM result WHERE status = 'ok'"),
+            "{\"note\":\"caf\xc3\xa9 \\u0000\"}");
+  // Every stored reason is one line of valid UTF-8 (a strict JSON dump accepts it).
+  const std::string errors = db.Column("SELECT error FROM evaluation WHERE status = 3");
+  EXPECT_EQ(LineCount(errors), 7);
+  EXPECT_NO_THROW((void)nlohmann::json(errors).dump()) << errors;
+  EXPECT_EQ(db.IntegrityCheck(), "ok");
+}
+
+TEST_F(CommandOutputCli, EvalReportsBadOutputAsAFailureNotACrash) {
+  const std::string spec = ModelSpec("bad");
+  // Deep nesting crashed the binary (exit 139), 1e999 was an "internal error".
+  for (const char* t : {"0.1", "0.2"}) {
+    const RunResult r = RunBinary({"eval", "--spec", spec, "--design", t});
+    EXPECT_EQ(r.exit_code, 1) << t << ": " << r.err;
+    EXPECT_NE(r.out.find("evaluation failed: 'python3' printed"), std::string::npos)
+        << t << ": " << r.out << r.err;
+  }
+  for (const auto& c : kBadOutputs) {
+    const RunResult j = RunBinary({"eval", "--spec", spec, "--design", c.t, "--json"});
+    EXPECT_EQ(j.exit_code, 1) << c.t << ": " << j.err;
+    nlohmann::json parsed;
+    EXPECT_NO_THROW(parsed = nlohmann::json::parse(j.out)) << c.t << ": " << j.out;
+    EXPECT_EQ(parsed.value("status", ""), "failed") << c.t;
+    EXPECT_NE(parsed.value("reason", "").find(c.expected), std::string::npos)
+        << c.t << ": " << j.out;
+  }
 }
 
 }  // namespace rotorstudy::testing

@@ -10,17 +10,17 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <cmath>
 #include <cstring>
 #include <nlohmann/json.hpp>
 
 #include "engine/core/errors.h"
+#include "engine/problem/command/command_output.h"
 
 namespace rotorstudy::problem {
 namespace {
 
 constexpr std::size_t kStderrTail = 4096;
-constexpr std::size_t kMaxOutputBytes = 64u << 20;
+const CommandOutputLimits kOutputLimits;
 
 std::string Tail(const std::string& text, std::size_t n) {
   std::string t = text.size() > n ? text.substr(text.size() - n) : text;
@@ -187,12 +187,12 @@ EvaluationResult CommandEvaluator::Evaluate(const DesignVector& x, const Conditi
 
   const ProcessOutcome run =
       RunProcess(command_.argv, command_.working_directory, input.dump() + "\n", command_.timeout_s,
-                 cancel_, kMaxOutputBytes);
-  const std::string program = command_.argv[0];
-  const std::string stderr_tail = Tail(run.err, kStderrTail);
+                 cancel_, kOutputLimits.max_bytes);
+  const std::string program = OneLineUtf8(command_.argv[0], 200);
+  const std::string stderr_tail = OneLineUtf8(Tail(run.err, kStderrTail), 500);
   const std::string with_stderr =
       stderr_tail.empty() ? "" : fmt::format("; stderr: {}", stderr_tail);
-  if (!run.started) return EvaluationResult::Failed(run.start_error);
+  if (!run.started) return EvaluationResult::Failed(OneLineUtf8(run.start_error, 1000));
   if (run.cancelled) return EvaluationResult::Failed("cancelled");
   if (run.timed_out) {
     return EvaluationResult::Failed(fmt::format("'{}' timed out after {} s and was killed{}",
@@ -206,50 +206,7 @@ EvaluationResult CommandEvaluator::Evaluate(const DesignVector& x, const Conditi
     return EvaluationResult::Failed(
         fmt::format("'{}' exited with status {}{}", program, run.exit_code, with_stderr));
   }
-  nlohmann::json output;
-  try {
-    output = nlohmann::json::parse(run.out);
-  } catch (const nlohmann::json::parse_error&) {
-    if (run.out.find("NaN") != std::string::npos || run.out.find("Infinity") != std::string::npos) {
-      return EvaluationResult::Failed(fmt::format(
-          "'{}' printed a non-finite value (NaN or Infinity) where outputs must be finite numbers",
-          program));
-    }
-    std::string shown = run.out.substr(0, 60);
-    for (char& c : shown) {
-      if (c == '\n' || c == '\r') c = ' ';
-    }
-    return EvaluationResult::Failed(fmt::format(
-        "'{}' printed malformed output (expected one JSON object): \"{}\"", program, shown));
-  }
-  if (!output.is_object()) {
-    return EvaluationResult::Failed(fmt::format("'{}' printed JSON that is not an object: {}",
-                                                program, output.dump().substr(0, 60)));
-  }
-  if (output.contains("failed")) {
-    const auto& reason = output["failed"];
-    return EvaluationResult::Failed(reason.is_string() ? reason.get<std::string>() : reason.dump());
-  }
-  std::vector<std::pair<std::string, double>> values;
-  for (const auto& spec : outputs_) {
-    if (!output.contains(spec.name)) {
-      return EvaluationResult::Failed(
-          fmt::format("'{}' did not report output '{}'", program, spec.name));
-    }
-    const auto& value = output[spec.name];
-    if (!value.is_number()) {
-      return EvaluationResult::Failed(
-          fmt::format("output '{}' = {} is not a finite number", spec.name, value.dump()));
-    }
-    const double v = value.get<double>();
-    if (!std::isfinite(v)) {
-      return EvaluationResult::Failed(fmt::format("output '{}' = {} is not finite", spec.name, v));
-    }
-    values.emplace_back(spec.name, v);
-  }
-  EvaluationResult result = EvaluationResult::Ok(std::move(values));
-  if (output.contains("detail")) result.detail_json = output["detail"].dump();
-  return result;
+  return ParseCommandOutput(run.out, outputs_, program, kOutputLimits);
 }
 
 }  // namespace rotorstudy::problem

@@ -6,8 +6,9 @@
 //   stdout: {"y": 1.25, "g": -0.1}            every declared output, finite numbers
 //           or {"failed": "reason"}           an expected failure of the user's model
 //           an optional "detail": {...} is stored as the result's JSON detail.
-// A timeout, a non-zero exit, a signal, missing, non-finite or malformed output all give a
-// failed result with the reason (and the tail of stderr); never an exception.
+// A timeout, a non-zero exit, a signal, missing, non-finite or malformed output, or output beyond
+// the limits of command_output.h all give a failed result with the reason (and the tail of
+// stderr); never an exception.
 #pragma once
 
 #include <atomic>

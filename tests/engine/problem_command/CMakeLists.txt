@@ -1,0 +1,1 @@
+rotorstudy_test(problem_command_output_fuzz_test SOURCES command_output_fuzz_test.cc LIBS rotorstudy_engine_problem LABELS fast)
