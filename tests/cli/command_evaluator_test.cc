@@ -13,7 +13,9 @@ namespace rotorstudy::testing {
 class CommandCli : public CliTest {
  protected:
   // A study whose program is `sh -c <script>`, one variable t in [0, 1], one output y.
-  std::string Spec(const std::string& name, const std::string& script, double timeout_s = 10) {
+  // `extra` goes into [problem].
+  std::string Spec(const std::string& name, const std::string& script, double timeout_s = 10,
+                   const std::string& extra = "") {
     std::string escaped;
     for (char c : script) {
       if (c == '"' || c == '\\') escaped += '\\';
@@ -23,8 +25,8 @@ class CommandCli : public CliTest {
                      "[study]\nname = \"" + name +
                          "\"\nseed = 1\n[problem]\nkind = \"command\"\n"
                          "argv = [\"sh\", \"-c\", \"" +
-                         escaped + "\"]\ntimeout_s = " + std::to_string(timeout_s) +
-                         "\n[[design_variables]]\nname = \"t\"\nlower = 0.0\nupper = 1.0\n"
+                         escaped + "\"]\ntimeout_s = " + std::to_string(timeout_s) + "\n" + extra +
+                         "[[design_variables]]\nname = \"t\"\nlower = 0.0\nupper = 1.0\n"
                          "[[outputs]]\nname = \"y\"\n");
   }
   // Creates the study, evaluates t = 0.5 and returns the evaluation's status and error.
@@ -210,6 +212,53 @@ TEST_F(CommandOutputCli, EvalReportsBadOutputAsAFailureNotACrash) {
     EXPECT_NE(parsed.value("reason", "").find(c.expected), std::string::npos)
         << c.t << ": " << j.out;
   }
+}
+
+// The program's environment is the study's allow-list: nothing else of the worker's leaks.
+TEST_F(CommandCli, ProgramSeesOnlyTheAllowListedEnvironment) {
+  const std::string env_file = dir_.File("env.txt");
+  const std::string script = "cat > /dev/null; env > " + env_file + "; echo '{\"y\": 1}'";
+  const std::string listed = Spec("listed", script, 10, "env = [\"PATH\", \"RS_TEST_VISIBLE\"]\n");
+  const std::map<std::string, std::string> worker_env = {
+      {"RS_TEST_VISIBLE", "yes"}, {"RS_TEST_HIDDEN", "no"}, {"ROTORSTUDY_TEST_SECRET", "s3cret"}};
+  auto read_env = [&] {
+    std::ifstream in(env_file);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  MustSucceed(Rs({"study", "create", "--spec", listed}));
+  MustSucceed(Rs({"enqueue", "listed", "--point", "0.5"}));
+  MustSucceed(Rs({"worker", "--until-idle", "--quiet"}, worker_env));
+  std::string seen = read_env();
+  EXPECT_NE(seen.find("RS_TEST_VISIBLE=yes\n"), std::string::npos) << seen;
+  EXPECT_NE(seen.find("PATH="), std::string::npos) << seen;
+  EXPECT_EQ(seen.find("RS_TEST_HIDDEN"), std::string::npos) << seen;
+  EXPECT_EQ(seen.find("ROTORSTUDY_"), std::string::npos) << seen;
+  EXPECT_EQ(seen.find("HOME="), std::string::npos) << seen;
+
+  // The default list: PATH, HOME, LANG, LC_ALL, TZ, TMPDIR; none of the others.
+  MustSucceed(Rs({"study", "create", "--spec", Spec("default_env", script)}));
+  // (Another point: this test is about the environment, not about which results are shared.)
+  MustSucceed(Rs({"enqueue", "default_env", "--point", "0.25"}));
+  std::map<std::string, std::string> with_home = worker_env;
+  with_home["HOME"] = dir_.path();
+  MustSucceed(Rs({"worker", "--until-idle", "--quiet"}, with_home));
+  seen = read_env();
+  EXPECT_NE(seen.find("HOME=" + dir_.path() + "\n"), std::string::npos) << seen;
+  EXPECT_EQ(seen.find("RS_TEST_"), std::string::npos) << seen;
+  EXPECT_EQ(seen.find("ROTORSTUDY_"), std::string::npos) << seen;
+}
+
+TEST_F(CommandCli, EnvironmentAllowListTakesNamesOnly) {
+  const std::string spec = WriteFile(
+      "badenv.toml",
+      "[study]\nname = \"badenv\"\nseed = 1\n[problem]\nkind = \"command\"\nargv = [\"true\"]\n"
+      "env = [\"PATH\", \"MODE=fast\"]\n[[design_variables]]\nname = \"t\"\nlower = 0.0\n"
+      "upper = 1.0\n[[outputs]]\nname = \"y\"\n");
+  const RunResult r = Rs({"study", "create", "--spec", spec});
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_NE(r.err.find("problem.env: 'MODE=fast' is not an environment variable name"),
+            std::string::npos)
+      << r.err;
 }
 
 }  // namespace rotorstudy::testing

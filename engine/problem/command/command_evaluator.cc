@@ -6,10 +6,14 @@
 #include <fmt/format.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/prctl.h>
+#include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <nlohmann/json.hpp>
 
@@ -36,7 +40,8 @@ void SetNonBlocking(int fd) { fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) | O_NONBLOCK
 
 ProcessOutcome RunProcess(const std::vector<std::string>& argv, const std::string& directory,
                           const std::string& input, double timeout_s,
-                          const std::atomic<bool>* cancel, std::size_t max_output_bytes) {
+                          const std::atomic<bool>* cancel, std::size_t max_output_bytes,
+                          const std::vector<std::string>* environment) {
   ProcessOutcome outcome;
   int in_pipe[2], out_pipe[2], err_pipe[2], exec_pipe[2];
   if (pipe2(in_pipe, O_CLOEXEC) != 0 || pipe2(out_pipe, O_CLOEXEC) != 0 ||
@@ -44,9 +49,16 @@ ProcessOutcome RunProcess(const std::vector<std::string>& argv, const std::strin
     outcome.start_error = fmt::format("pipe: {}", std::strerror(errno));
     return outcome;
   }
+  // Everything the child needs is built before fork: after it, only async-signal-safe calls.
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
+  std::vector<char*> envp;
+  if (environment != nullptr) {
+    for (const auto& e : *environment) envp.push_back(const_cast<char*>(e.c_str()));
+    envp.push_back(nullptr);
+  }
+  const pid_t parent = getpid();
 
   const pid_t pid = fork();
   if (pid < 0) {
@@ -58,7 +70,11 @@ ProcessOutcome RunProcess(const std::vector<std::string>& argv, const std::strin
     return outcome;
   }
   if (pid == 0) {
-    // Child: own process group (so a timeout kills everything it started), pipes on 0/1/2.
+    // Child: dies with the thread that started it (a worker killed with SIGKILL leaves no
+    // program behind); the parent may have died before prctl, so check it is still there.
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (getppid() != parent) _exit(127);
+    // Own process group (so a timeout kills everything it started), pipes on 0/1/2.
     setpgid(0, 0);
     signal(SIGPIPE, SIG_DFL);
     dup2(in_pipe[0], 0);
@@ -69,7 +85,11 @@ ProcessOutcome RunProcess(const std::vector<std::string>& argv, const std::strin
       (void)!write(exec_pipe[1], &e, sizeof(e));
       _exit(127);
     }
-    execvp(args[0], args.data());
+    if (environment != nullptr) {
+      execvpe(args[0], args.data(), envp.data());
+    } else {
+      execvp(args[0], args.data());
+    }
     const int e = errno;
     (void)!write(exec_pipe[1], &e, sizeof(e));
     _exit(127);
@@ -103,9 +123,38 @@ ProcessOutcome RunProcess(const std::vector<std::string>& argv, const std::strin
     close(in_fd);
     in_fd = -1;
   }
-  const auto start = std::chrono::steady_clock::now();
   char buffer[65536];
-  while (out_fd >= 0 || err_fd >= 0) {
+  // Reads what is there now from stdout or stderr; false at end of file or on an error (the fd
+  // is then closed) or when stdout passed the limit.
+  auto read_some = [&](int& fd) {
+    const bool is_out = fd == out_fd;
+    const ssize_t r = read(fd, buffer, sizeof(buffer));
+    if (r > 0) {
+      std::string& sink = is_out ? outcome.out : outcome.err;
+      sink.append(buffer, static_cast<std::size_t>(r));
+      if (is_out && sink.size() > max_output_bytes) {
+        sink.resize(max_output_bytes);
+        outcome.output_limit = true;
+        return false;
+      }
+      if (!is_out && sink.size() > 4 * kStderrTail) sink.erase(0, sink.size() - kStderrTail);
+      return true;
+    }
+    if (r < 0 && (errno == EAGAIN || errno == EINTR)) return false;
+    close(fd);
+    fd = -1;
+    return false;
+  };
+  bool reaped = false;
+  int status = 0;
+  // Readable when the program exits (Linux 5.3+); without it, waitpid below polls.
+#ifdef SYS_pidfd_open
+  const int pid_fd = static_cast<int>(syscall(SYS_pidfd_open, pid, 0));
+#else
+  const int pid_fd = -1;
+#endif
+  const auto start = std::chrono::steady_clock::now();
+  while (true) {
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (elapsed >= timeout_s) {
@@ -116,15 +165,17 @@ ProcessOutcome RunProcess(const std::vector<std::string>& argv, const std::strin
       outcome.cancelled = true;
       break;
     }
-    struct pollfd fds[3];
+    struct pollfd fds[4];
     int count = 0;
     if (in_fd >= 0) fds[count++] = {in_fd, POLLOUT, 0};
     if (out_fd >= 0) fds[count++] = {out_fd, POLLIN, 0};
     if (err_fd >= 0) fds[count++] = {err_fd, POLLIN, 0};
-    const int wait_ms = static_cast<int>(std::min(100.0, 1000.0 * (timeout_s - elapsed)) + 1);
+    if (pid_fd >= 0) fds[count++] = {pid_fd, POLLIN, 0};
+    const double longest_ms = (pid_fd < 0 && out_fd < 0 && err_fd < 0) ? 10.0 : 100.0;
+    const int wait_ms = static_cast<int>(std::min(longest_ms, 1000.0 * (timeout_s - elapsed)) + 1);
     if (poll(fds, static_cast<nfds_t>(count), wait_ms) < 0 && errno != EINTR) break;
     for (int i = 0; i < count; ++i) {
-      if (fds[i].revents == 0) continue;
+      if (fds[i].revents == 0 || fds[i].fd == pid_fd) continue;
       if (fds[i].fd == in_fd) {
         const ssize_t w = write(in_fd, input.data() + written, input.size() - written);
         if (w > 0) written += static_cast<std::size_t>(w);
@@ -134,27 +185,31 @@ ProcessOutcome RunProcess(const std::vector<std::string>& argv, const std::strin
           in_fd = -1;
         }
       } else {
-        const bool is_out = fds[i].fd == out_fd;
-        const ssize_t r = read(fds[i].fd, buffer, sizeof(buffer));
-        if (r > 0) {
-          std::string& sink = is_out ? outcome.out : outcome.err;
-          if (!is_out || sink.size() < max_output_bytes)
-            sink.append(buffer, static_cast<std::size_t>(r));
-          if (!is_out && sink.size() > 4 * kStderrTail) sink.erase(0, sink.size() - kStderrTail);
-        } else if (r == 0 || (errno != EAGAIN && errno != EINTR)) {
-          close(fds[i].fd);
-          (is_out ? out_fd : err_fd) = -1;
-        }
+        read_some(fds[i].fd == out_fd ? out_fd : err_fd);
       }
     }
+    if (outcome.output_limit) break;
+    // The program itself has exited: what it wrote is in the pipes now. Read that without
+    // waiting for a child it left behind (which may hold stdout open for ever) to close them.
+    // The pipes hold at most a pipe buffer of the program's own output, so the drain is bounded
+    // also when a leftover child keeps writing.
+    if (waitpid(pid, &status, WNOHANG) == pid) {
+      reaped = true;
+      for (int* fd : {&out_fd, &err_fd}) {
+        for (std::size_t drained = 0; *fd >= 0 && drained < (8u << 20) && read_some(*fd);) {
+          drained += sizeof(buffer);
+        }
+      }
+      break;
+    }
   }
+  if (pid_fd >= 0) close(pid_fd);
   if (in_fd >= 0) close(in_fd);
   if (out_fd >= 0) close(out_fd);
   if (err_fd >= 0) close(err_fd);
-  if (outcome.timed_out || outcome.cancelled) kill(-pid, SIGKILL);
+  if (outcome.timed_out || outcome.cancelled || outcome.output_limit) kill(-pid, SIGKILL);
 
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  while (!reaped && waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
   if (WIFEXITED(status)) outcome.exit_code = WEXITSTATUS(status);
   if (WIFSIGNALED(status)) outcome.signal = WTERMSIG(status);
@@ -185,9 +240,15 @@ EvaluationResult CommandEvaluator::Evaluate(const DesignVector& x, const Conditi
   input["condition"] = {{"name", condition.name}, {"parameters", condition.parameters}};
   input["fidelity"] = fidelity.level;
 
+  // The program's whole environment: the allow-listed variables the worker has, its values.
+  std::vector<std::string> environment;
+  for (const auto& name : command_.env) {
+    if (const char* value = std::getenv(name.c_str())) environment.push_back(name + "=" + value);
+  }
   const ProcessOutcome run =
-      RunProcess(command_.argv, command_.working_directory, input.dump() + "\n", command_.timeout_s,
-                 cancel_, kOutputLimits.max_bytes);
+      RunProcess(command_.argv, command_.working_directory,
+                 input.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n",
+                 command_.timeout_s, cancel_, kOutputLimits.max_bytes, &environment);
   const std::string program = OneLineUtf8(command_.argv[0], 200);
   const std::string stderr_tail = OneLineUtf8(Tail(run.err, kStderrTail), 500);
   const std::string with_stderr =
@@ -197,6 +258,11 @@ EvaluationResult CommandEvaluator::Evaluate(const DesignVector& x, const Conditi
   if (run.timed_out) {
     return EvaluationResult::Failed(fmt::format("'{}' timed out after {} s and was killed{}",
                                                 program, command_.timeout_s, with_stderr));
+  }
+  if (run.output_limit) {
+    return EvaluationResult::Failed(
+        fmt::format("'{}' printed more than {} MiB on stdout (the output limit) and was killed",
+                    program, kOutputLimits.max_bytes >> 20));
   }
   if (run.signal != 0) {
     return EvaluationResult::Failed(fmt::format("'{}' was killed by signal {} ({}){}", program,

@@ -331,6 +331,12 @@ bool IsValidColumnName(const std::string& name) {
   return std::regex_match(name, kPattern);
 }
 
+const std::vector<std::string>& DefaultCommandEnv() {
+  static const std::vector<std::string> kDefault = {"PATH",   "HOME", "LANG",
+                                                    "LC_ALL", "TZ",   "TMPDIR"};
+  return kDefault;
+}
+
 StudySpec ParseStudySpec(std::string_view text, const std::string& source,
                          const std::string& base_directory) {
   SpecReader reader(source);
@@ -365,7 +371,7 @@ StudySpec ParseStudySpec(std::string_view text, const std::string& source,
   const toml::table* problem = reader.Table(root, "problem", true);
   reader.CheckKeys(
       *problem, "problem.",
-      {"kind", "function", "dimension", "argv", "timeout_s", "version", "working_directory",
+      {"kind", "function", "dimension", "argv", "timeout_s", "version", "working_directory", "env",
        "objectives", "constraints", "conditions", "fidelity", "configuration", "variant"});
   const std::string kind = reader.String(*problem, "problem.", "kind", true);
   if (kind == "benchmark") {
@@ -390,6 +396,7 @@ StudySpec ParseStudySpec(std::string_view text, const std::string& source,
   only_for("timeout_s", ProblemKind::kCommand);
   only_for("version", ProblemKind::kCommand);
   only_for("working_directory", ProblemKind::kCommand);
+  only_for("env", ProblemKind::kCommand);
   only_for("configuration", ProblemKind::kRotor);
   only_for("variant", ProblemKind::kRotor);
 
@@ -416,6 +423,23 @@ StudySpec ParseStudySpec(std::string_view text, const std::string& source,
     std::filesystem::path path(directory);
     if (path.is_relative()) path = std::filesystem::path(base_directory) / path;
     spec.command.working_directory = path.lexically_normal().string();
+    if (const toml::node* env = problem->get("env")) {
+      spec.command.env = reader.Strings(*problem, "problem.", "env");
+      static const std::regex kName("^[A-Za-z_][A-Za-z0-9_]*$");
+      std::set<std::string> seen;
+      for (const auto& name : spec.command.env) {
+        if (!std::regex_match(name, kName)) {
+          reader.Fail(
+              env, "problem.env",
+              fmt::format("'{}' is not an environment variable name ([A-Za-z_][A-Za-z0-9_]*; "
+                          "names only, values come from the worker)",
+                          name));
+        }
+        if (!seen.insert(name).second) {
+          reader.Fail(env, "problem.env", fmt::format("'{}' is listed twice", name));
+        }
+      }
+    }
   }
   if (spec.kind == ProblemKind::kRotor) {
     spec.configuration =

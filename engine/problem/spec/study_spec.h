@@ -19,11 +19,18 @@ namespace rotorstudy::problem {
 enum class ProblemKind : int { kBenchmark = 0, kCommand = 1, kRotor = 2 };
 const char* ProblemKindName(ProblemKind kind);
 
+// PATH, HOME, LANG, LC_ALL, TZ, TMPDIR: what programs commonly need to start and behave as in
+// the user's shell, and nothing that selects code or carries credentials (docs/spec.md).
+const std::vector<std::string>& DefaultCommandEnv();
+
 struct CommandSpec {
   std::vector<std::string> argv;  // program and arguments, run without a shell
   double timeout_s = 3600.0;      // wall-clock limit of one run [s]
   std::string version;            // user's version tag; part of the evaluator identity
   std::string working_directory;  // absolute; defaults to the spec file's directory
+  // Names of the environment variables the program gets, with the worker's values when it
+  // starts; nothing else of the worker's environment reaches it.
+  std::vector<std::string> env = DefaultCommandEnv();
 };
 
 // The [ego] section: settings of `rotorstudy ego run` (docs/spec.md). Flags of the command
