@@ -214,6 +214,59 @@ TEST_F(CommandOutputCli, EvalReportsBadOutputAsAFailureNotACrash) {
   }
 }
 
+// The evaluator identity covers what the program sees and what is required of it.
+class CommandIdentityCli : public CommandCli {
+ protected:
+  // A study of `f = first variable named a` with the variables declared in `order`.
+  std::string Study(const std::string& name, const std::string& variables,
+                    const std::string& outputs, const std::string& extra = "") {
+    WriteFile("f.py",
+              "import json, sys\nv = json.load(sys.stdin)['variables']\n"
+              "print(json.dumps({'f': v['a']}))\n");
+    std::string text = "[study]\nname = \"" + name +
+                       "\"\nseed = 1\n[problem]\nkind = \"command\"\n"
+                       "argv = [\"python3\", \"f.py\"]\n" +
+                       extra;
+    for (char v : variables) {
+      text += std::string("[[design_variables]]\nname = \"") + v + "\"\nlower = 0.0\nupper = 1.0\n";
+    }
+    for (char o : outputs) text += std::string("[[outputs]]\nname = \"") + o + "\"\n";
+    const std::string spec = WriteFile(name + ".toml", text);
+    MustSucceed(Rs({"study", "create", "--spec", spec}));
+    MustSucceed(Rs({"enqueue", name, "--point", "0.25,0.75"}));
+    MustSucceed(Rs({"worker", "--until-idle", "--quiet"}));
+    return spec;
+  }
+};
+
+TEST_F(CommandIdentityCli, VariableOrderAndDeclaredOutputsAreNotSharedBetweenStudies) {
+  Study("ab", "ab", "f");
+  const std::string ba = Study("ba", "ba", "f");
+  Study("abh", "ab", "fh");
+  Db db(db_);
+  EXPECT_EQ(db.Real("SELECT f FROM v_evaluations_ab"), 0.25);
+  // (b, a) = (0.25, 0.75): the program computes 0.75, as eval does; not ab's cached 0.25.
+  EXPECT_EQ(db.Real("SELECT f FROM v_evaluations_ba"), 0.75);
+  const RunResult eval = RunBinary({"eval", "--spec", ba, "--design", "0.25,0.75", "--json"});
+  EXPECT_NE(eval.out.find("\"f\": 0.75"), std::string::npos) << eval.out;
+  // Declaring h requires it: the program does not report it, so the evaluation fails.
+  EXPECT_EQ(db.Text("SELECT status FROM v_evaluations_abh"), "failed");
+  EXPECT_NE(db.Text("SELECT error FROM v_evaluations_abh").find("did not report output 'h'"),
+            std::string::npos);
+  EXPECT_EQ(db.Int("SELECT count(*) FROM evaluation WHERE cached"), 0);
+  EXPECT_EQ(db.Int("SELECT count(DISTINCT evaluator_identity) FROM study"), 3);
+  EXPECT_EQ(db.Int("SELECT count(*) FROM study WHERE evaluator_identity LIKE 'command:v2;%'"), 3);
+}
+
+TEST_F(CommandIdentityCli, TheSameDeclarationsShareResults) {
+  Study("one", "ab", "f");
+  // Bounds and descriptions do not reach the program; the same point is reused.
+  Study("two", "ab", "f", "timeout_s = 99\n");
+  Db db(db_);
+  EXPECT_EQ(db.Int("SELECT count(*) FROM evaluation WHERE cached"), 1);
+  EXPECT_EQ(db.Int("SELECT count(*) FROM result"), 1);
+}
+
 // The program's environment is the study's allow-list: nothing else of the worker's leaks.
 TEST_F(CommandCli, ProgramSeesOnlyTheAllowListedEnvironment) {
   const std::string env_file = dir_.File("env.txt");

@@ -225,9 +225,20 @@ CommandEvaluator::CommandEvaluator(const CommandSpec& command, DesignSpace space
 }
 
 std::string CommandEvaluator::Identity() const {
-  nlohmann::json argv = command_.argv;
-  return fmt::format("command:v1;argv={};version={};cwd={}", argv.dump(), command_.version,
-                     command_.working_directory);
+  // Everything that decides what the program is given and what is required of it (docs/spec.md,
+  // "Evaluator identity"); the condition and the fidelity are part of the point identity.
+  const auto text = [](const nlohmann::json& j) {
+    return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  };
+  std::vector<std::string> variables, outputs;
+  for (const auto& v : space_.variables()) variables.push_back(v.name);
+  for (const auto& o : outputs_) outputs.push_back(o.name);
+  std::vector<std::string> env = command_.env;
+  std::sort(env.begin(), env.end());
+  env.erase(std::unique(env.begin(), env.end()), env.end());
+  return fmt::format("command:v2;argv={};version={};cwd={};variables={};outputs={};env={}",
+                     text(command_.argv), text(command_.version), text(command_.working_directory),
+                     text(variables), text(outputs), text(env));
 }
 
 EvaluationResult CommandEvaluator::Evaluate(const DesignVector& x, const Condition& condition,

@@ -1,1 +1,2 @@
 rotorstudy_test(problem_command_output_fuzz_test SOURCES command_output_fuzz_test.cc LIBS rotorstudy_engine_problem LABELS fast)
+rotorstudy_test(problem_command_identity_test SOURCES command_identity_test.cc LIBS rotorstudy_engine_problem LABELS fast)
