@@ -14,8 +14,9 @@ void SetupCancel(CLI::App& command, GlobalOptions& options) {
   auto name = std::make_shared<std::string>();
   auto running = std::make_shared<bool>(false);
   command.add_option("name", *name, "study name")->required();
-  command.add_flag("--running", *running,
-                   "also cancel running evaluations (their workers' write-backs are then ignored)");
+  command.add_flag(
+      "--running", *running,
+      "also cancel running evaluations (their workers stop them at the next lease renewal)");
   command.callback([&options, name, running] {
     store::Connection db = OpenStore(options);
     const store::StudyRecord study = store::LoadStudy(db, *name);

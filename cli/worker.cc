@@ -28,6 +28,8 @@ std::atomic<int> g_stop_level{0};
 
 namespace {
 
+// The evaluator's cancel flag: set by a second stop signal (for good) or by the heartbeat when
+// the running evaluation was cancelled (`cancel --running`; reset before the next one).
 std::atomic<bool> g_cancel{false};
 std::vector<pid_t> g_children;  // written before handlers can see it, read in the handler
 
@@ -50,11 +52,15 @@ double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
 
-// Renews the current claim's lease every lease/3 on its own connection while Evaluate runs.
+// Renews the current claim's lease every lease/3 on its own connection while Evaluate runs, and
+// raises *cancel when the evaluation turns out to be cancelled, so that the program stops.
 class Heartbeat {
  public:
-  Heartbeat(const std::string& db_path, double lease_s)
-      : db_(store::Connection::Open(db_path)), lease_s_(lease_s), thread_([this] { Loop(); }) {}
+  Heartbeat(const std::string& db_path, double lease_s, std::atomic<bool>* cancel)
+      : db_(store::Connection::Open(db_path)),
+        lease_s_(lease_s),
+        cancel_(cancel),
+        thread_([this] { Loop(); }) {}
   ~Heartbeat() {
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -82,7 +88,17 @@ class Heartbeat {
       wake_.wait_for(lock, std::chrono::duration<double>(lease_s_ / 3.0));
       if (quit_ || !claim_) continue;
       try {
-        if (!store::RenewLease(db_, *claim_, lease_s_)) lost_ = true;
+        switch (store::RenewClaim(db_, *claim_, lease_s_)) {
+          case store::LeaseRenewal::kRenewed:
+            break;
+          case store::LeaseRenewal::kCancelled:
+            cancel_->store(true);
+            lost_ = true;
+            break;
+          case store::LeaseRenewal::kLost:
+            lost_ = true;
+            break;
+        }
       } catch (const std::exception& e) {
         // A failed renewal is not fatal: the lease may still be valid at the next one.
         std::fprintf(stderr, "rotorstudy: worker: lease renewal failed: %s\n", e.what());
@@ -92,6 +108,7 @@ class Heartbeat {
 
   store::Connection db_;
   double lease_s_;
+  std::atomic<bool>* cancel_;
   std::mutex mutex_;
   std::condition_variable wake_;
   std::optional<store::Claim> claim_;
@@ -214,7 +231,7 @@ WorkerCounts RunClaimer(const WorkerOptions& options, int index) {
   request.worker = fmt::format("w{}-{}", index, getpid());
   request.host = HostName();
   request.lease_s = options.lease_s;
-  Heartbeat heartbeat(options.db_path, options.lease_s);
+  Heartbeat heartbeat(options.db_path, options.lease_s, &g_cancel);
   std::map<std::int64_t, StudyEntry> studies;
   double backoff_s = 0.002;
   long long claimed = 0;
@@ -248,6 +265,7 @@ WorkerCounts RunClaimer(const WorkerOptions& options, int index) {
     Fidelity fidelity;
     fidelity.level = study.record.fidelity;
 
+    g_cancel.store(g_stop_level.load() >= 2);  // a cancellation of the previous one is over
     heartbeat.Start(*claim);
     const auto start = std::chrono::steady_clock::now();
     EvaluationResult result;

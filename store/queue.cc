@@ -224,8 +224,8 @@ std::optional<Claim> ClaimNext(Connection& connection, const ClaimRequest& reque
   return claim;
 }
 
-bool RenewLease(Connection& connection, const Claim& claim, double lease_s) {
-  bool renewed = false;
+LeaseRenewal RenewClaim(Connection& connection, const Claim& claim, double lease_s) {
+  LeaseRenewal outcome = LeaseRenewal::kLost;
   WithRetry([&] {
     Statement renew = connection.Cached(fmt::format(
         "UPDATE evaluation SET lease_expires_at = {} + ? WHERE evaluation_id = ? AND status = 1 "
@@ -233,9 +233,21 @@ bool RenewLease(Connection& connection, const Claim& claim, double lease_s) {
         kNowSql));
     renew.Bind(1, lease_s).Bind(2, claim.evaluation_id).Bind(3, claim.claim_token);
     renew.Run();
-    renewed = connection.Changes() == 1;
+    if (connection.Changes() == 1) {
+      outcome = LeaseRenewal::kRenewed;
+      return;
+    }
+    Statement status = connection.Cached("SELECT status FROM evaluation WHERE evaluation_id = ?");
+    status.Bind(1, claim.evaluation_id);
+    const bool cancelled =
+        status.Step() && static_cast<EvalStatus>(status.Int(0)) == EvalStatus::kCancelled;
+    outcome = cancelled ? LeaseRenewal::kCancelled : LeaseRenewal::kLost;
   });
-  return renewed;
+  return outcome;
+}
+
+bool RenewLease(Connection& connection, const Claim& claim, double lease_s) {
+  return RenewClaim(connection, claim, lease_s) == LeaseRenewal::kRenewed;
 }
 
 WriteBackStatus WriteBack(Connection& connection, const Claim& claim,

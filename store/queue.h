@@ -48,6 +48,11 @@ std::optional<Claim> ClaimNext(Connection& connection, const ClaimRequest& reque
 // Renews the lease; false when the claim is no longer ours (expired and taken, or finished).
 bool RenewLease(Connection& connection, const Claim& claim, double lease_s);
 
+enum class LeaseRenewal { kRenewed, kLost, kCancelled };
+// RenewLease that says why not: kCancelled when the evaluation was cancelled (`cancel
+// --running`), so that the worker stops the program; kLost when it is no longer ours otherwise.
+LeaseRenewal RenewClaim(Connection& connection, const Claim& claim, double lease_s);
+
 struct Provenance {
   std::string evaluator_identity;
   std::string fidelity;

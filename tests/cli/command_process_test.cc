@@ -1,6 +1,6 @@
 // The processes of the `command` evaluator through the binary: a worker killed with SIGKILL
-// leaves no program running, and a program that exits leaving a child holding its stdout is not
-// timed out. Waits are bounded polling loops.
+// leaves no program running, `cancel --running` stops the running program, and a program that
+// exits leaving a child holding its stdout is not timed out. Waits are bounded polling loops.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -119,6 +119,29 @@ TEST_F(CommandProcessCli, KilledWorkerLeavesNoProgramRunning) {
   kill(worker, SIGKILL);
   EXPECT_EQ(Wait(worker), 128 + SIGKILL);
   EXPECT_TRUE(Eventually([&] { return !Alive(program); })) << "program " << program << " survived";
+}
+
+TEST_F(CommandProcessCli, CancelRunningStopsTheProgramAndTheWorkerTakesTheNext) {
+  // Without the cancellation reaching it, the program would finish after 30 s and say so.
+  CreateStudy("slow", "echo $$ > " + dir_.File("pid") + "; sleep 30; touch " +
+                          dir_.File("finished") + "; cat > /dev/null; echo '{\"y\": 1}'");
+  CreateStudy("quick", "cat > /dev/null; echo '{\"y\": 2}'");
+  MustSucceed(Rs({"enqueue", "slow", "--point", "0.5"}));
+  MustSucceed(Rs({"enqueue", "quick", "--point", "0.5"}));
+  // A short lease: the heartbeat renews (and learns of the cancellation) every second.
+  const pid_t worker = Start({"worker", "--until-idle", "--quiet", "--lease", "3"}, "worker.log");
+  const pid_t program = ProgramPid("pid");
+  ASSERT_GT(program, 0) << "the program never started";
+  MustSucceed(Rs({"cancel", "slow", "--running"}));
+  EXPECT_EQ(Wait(worker), 0);
+  EXPECT_FALSE(std::ifstream(dir_.File("finished")).good()) << "the program ran to its end";
+  EXPECT_TRUE(Eventually([&] { return !Alive(program); }));
+  Db db(db_);
+  EXPECT_EQ(db.Text("SELECT status FROM v_evaluations_slow"), "cancelled");
+  // The cancellation was that evaluation's only: the next one ran normally.
+  EXPECT_EQ(db.Text("SELECT status FROM v_evaluations_quick"), "done");
+  EXPECT_EQ(db.Real("SELECT y FROM v_evaluations_quick"), 2.0);
+  EXPECT_EQ(db.IntegrityCheck(), "ok");
 }
 
 TEST_F(CommandProcessCli, ChildHoldingStdoutOpenDoesNotMakeTheProgramTimeOut) {

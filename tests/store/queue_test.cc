@@ -105,6 +105,23 @@ TEST_F(QueueTest, ExpiredLeaseReturnsEvaluationToQueue) {
   EXPECT_TRUE(RenewLease(db_, *again, 60.0));
 }
 
+TEST_F(QueueTest, RenewalReportsACancelledEvaluation) {
+  const StudyRecord study = MakeStudy();
+  Enqueue(db_, study, {study.space.MakeVector({0.5, 0.5}), study.space.MakeVector({0.1, 0.1})}, {});
+  const auto cancelled = ClaimNext(db_, Request());
+  const auto expired = ClaimNext(db_, Request());
+  ASSERT_TRUE(cancelled && expired);
+  EXPECT_EQ(RenewClaim(db_, *cancelled, 60.0), LeaseRenewal::kRenewed);
+  EXPECT_EQ(CancelEvaluations(db_, study.id, /*include_running=*/true), 2);
+  EXPECT_EQ(RenewClaim(db_, *cancelled, 60.0), LeaseRenewal::kCancelled);
+  EXPECT_FALSE(RenewLease(db_, *cancelled, 60.0));
+  // A claim lost otherwise (expired, taken by another worker) is not a cancellation.
+  rotorstudy::testing::Db raw(path_);
+  raw.Exec("UPDATE evaluation SET status = 1, claim_token = 999 WHERE evaluation_id = " +
+           std::to_string(expired->evaluation_id));
+  EXPECT_EQ(RenewClaim(db_, *expired, 60.0), LeaseRenewal::kLost);
+}
+
 TEST_F(QueueTest, LateWriteBackOfAnExpiredClaimStillCompletesOnce) {
   const StudyRecord study = MakeStudy();
   Enqueue(db_, study, {study.space.MakeVector({0.5, 0.5})}, {});
