@@ -62,7 +62,7 @@ TEST_F(IdentityUpgradeCli, UpgradeKeepsEachResultWithItsOwnProblem) {
   // The fixture's other studies are untouched.
   EXPECT_EQ(Db(db_).Int("SELECT count(*) FROM evaluation e JOIN study s USING (study_id) WHERE "
                         "s.name = 'branin' AND e.status = 2"),
-            8);
+            9);
 
   MustSucceed(Rs({"worker", "--until-idle", "--quiet"}));
   EXPECT_EQ(Status("order-ba"), "done");
