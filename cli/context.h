@@ -14,8 +14,24 @@ struct GlobalOptions {
   int exit_code = 0;                      // a command that ran but failed sets 1
 };
 
-// Opens the store read-write, creating the file with the whole schema if it is new, refusing a
-// newer or un-upgraded older schema, and returning expired leases to the queue.
-store::Connection OpenStore(const GlobalOptions& options);
+// What a command does with the database, which decides whether it may create or initialize the
+// file (docs/cli.md, "The database file"). Nothing but `study create` ever creates a file.
+enum class StoreAccess {
+  // Only reads (study list/show, status, query, fits, predict, ego status, optimize's listings):
+  // the file must exist and hold the current schema; it is opened read-only. A missing file or an
+  // empty one (0 bytes, or SQLite's header without tables) is refused, never created or
+  // initialized. Expired leases still go back to the queue when the file is writable.
+  kRead,
+  // Changes an existing database (sample, enqueue, worker, fit, ego run, …): a missing file is
+  // refused; an empty one gets the whole schema, as sqlite3 would turn it into a database.
+  kWrite,
+  // `study create`: creates the file, or initializes an empty one, with the whole schema.
+  kCreate,
+};
+
+// Opens the store as `access` allows, refusing a newer or un-upgraded older schema, and returning
+// expired leases to the queue.
+store::Connection OpenStore(const std::string& db_path, StoreAccess access);
+store::Connection OpenStore(const GlobalOptions& options, StoreAccess access = StoreAccess::kWrite);
 
 }  // namespace rotorstudy::cli

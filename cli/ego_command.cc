@@ -497,7 +497,7 @@ int RunEgo(GlobalOptions& options, const EgoArgs& args) {
 }
 
 void Status(const GlobalOptions& options, const std::string& name, bool json) {
-  store::Connection db = OpenStore(options);
+  store::Connection db = OpenStore(options, StoreAccess::kRead);
   const store::StudyRecord study = store::LoadStudy(db, name);
   const auto runs = store::ListEgoRuns(db, study.id);
   if (runs.empty()) throw NotFoundError(fmt::format("study '{}' has no EGO run", study.name));

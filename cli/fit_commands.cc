@@ -254,7 +254,7 @@ struct FitsArgs {
 };
 
 void RunFits(const GlobalOptions& options, const FitsArgs& args) {
-  store::Connection db = OpenStore(options);
+  store::Connection db = OpenStore(options, StoreAccess::kRead);
   const store::StudyRecord study = store::LoadStudy(db, args.study);
   const bool full = args.json || args.csv;
   std::vector<std::string> columns = {
@@ -337,7 +337,7 @@ struct PredictArgs {
 };
 
 void RunPredict(const GlobalOptions& options, const PredictArgs& args) {
-  store::Connection db = OpenStore(options);
+  store::Connection db = OpenStore(options, StoreAccess::kRead);
   const store::StudyRecord study = store::LoadStudy(db, args.study);
   const LoadedFit fit = LoadFitModel(db, study, args.fit_id);
   const PointsTable table = PredictPoints(study, fit.record.response, fit.model, args.points);

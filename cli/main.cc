@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <typeinfo>
 
@@ -56,9 +57,21 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", fmt::format("rotorstudy {} ({})", rotorstudy::EngineVersion(),
                                                 rotorstudy::BuildId()));
-  app.add_option("--db", options.db_path, "SQLite database file")
-      ->envname("ROTORSTUDY_DB")
-      ->capture_default_str();
+  CLI::Option* db_option = app.add_option("--db", options.db_path, "SQLite database file")
+                               ->envname("ROTORSTUDY_DB")
+                               ->capture_default_str();
+  // An empty path would be SQLite's throw-away temporary database, and CLI11 ignores an empty
+  // ROTORSTUDY_DB (falling back to the default file): both are refused before any command runs.
+  app.parse_complete_callback([db_option, &options] {
+    const char* env = std::getenv("ROTORSTUDY_DB");
+    if (db_option->count() == 0 && env != nullptr && *env == '\0') {
+      throw rotorstudy::UsageError(
+          "ROTORSTUDY_DB is set but empty; unset it or set it to a database file");
+    }
+    if (options.db_path.empty()) {
+      throw rotorstudy::UsageError("--db \"\": the database path is empty");
+    }
+  });
   app.add_flag("--quiet,-q", options.quiet, "no progress on stderr");
   app.add_flag("--debug", options.debug, "print errors with their full context");
   for (const auto& entry : rotorstudy::cli::CommandTable()) {

@@ -40,7 +40,10 @@ void SetupDb(CLI::App& command, GlobalOptions& options) {
   command.require_subcommand(1);
   auto* upgrade = command.add_subcommand("upgrade", "apply the migrations this binary has");
   upgrade->callback([&options] {
-    store::Connection db = store::Connection::Open(options.db_path);
+    // Upgrades an existing file (an empty one gets the whole schema); never creates one.
+    store::ConnectionOptions existing;
+    existing.create = false;
+    store::Connection db = store::Connection::Open(options.db_path, existing);
     const store::UpgradeSummary summary = store::Upgrade(db);
     if (summary.applied == 0) {
       std::cout << fmt::format("{}: schema version {} is current\n", options.db_path,

@@ -372,7 +372,9 @@ void PrintRunList(store::Connection& db, const store::StudyRecord& study, bool j
 }
 
 void RunOptimize(const GlobalOptions& options, const OptimizeArgs& args) {
-  store::Connection db = OpenStore(options);
+  // Showing a run or listing them only reads.
+  const bool only_reads = args.run.has_value() || args.fits.empty();
+  store::Connection db = OpenStore(options, only_reads ? StoreAccess::kRead : StoreAccess::kWrite);
   const store::StudyRecord study = store::LoadStudy(db, args.study);
   if (args.run) {
     if (!args.fits.empty() || !args.constraint_fits.empty()) {

@@ -18,8 +18,9 @@ namespace {
 void Query(const GlobalOptions& options, const std::string& study, const std::string& sql, bool csv,
            bool json) {
   {
-    // Expired leases go back to the queue "whenever any command looks".
-    store::Connection db = OpenStore(options);
+    // Refuses a missing or empty file; expired leases go back to the queue "whenever any command
+    // looks".
+    store::Connection db = OpenStore(options, StoreAccess::kRead);
   }
   store::Connection db = store::OpenReadOnlyForQuery(options.db_path, study);
   if (csv) {

@@ -12,7 +12,7 @@ namespace rotorstudy::cli {
 namespace {
 
 void Run(const GlobalOptions& options, const std::string& name, bool json) {
-  store::Connection db = OpenStore(options);
+  store::Connection db = OpenStore(options, StoreAccess::kRead);
   const store::StudyRecord study = store::LoadStudy(db, name);
   store::Statement counts = db.Prepare(
       "SELECT count(*), coalesce(sum(status = 0), 0), coalesce(sum(status = 1), 0), "

@@ -16,7 +16,7 @@ void Create(const GlobalOptions& options, const std::string& spec_path, bool jso
   const problem::StudySpec spec = problem::LoadStudySpec(spec_path);
   const problem::ResolvedStudy resolved = problem::ResolveStudy(spec);
   const store::StudyDefinition definition = MakeStudyDefinition(spec, resolved, spec_path);
-  store::Connection db = OpenStore(options);
+  store::Connection db = OpenStore(options, StoreAccess::kCreate);
   const std::int64_t id = store::CreateStudy(db, definition);
   if (json) {
     std::cout << fmt::format("{{\"id\": {}, \"name\": {}}}\n", id, JsonString(spec.name));
@@ -32,7 +32,7 @@ void Create(const GlobalOptions& options, const std::string& spec_path, bool jso
 }
 
 void List(const GlobalOptions& options, bool json) {
-  store::Connection db = OpenStore(options);
+  store::Connection db = OpenStore(options, StoreAccess::kRead);
   TablePrinter table(
       {"study", "kind", "total", "queued", "running", "done", "failed", "cancelled"});
   for (const auto& s : store::ListStudies(db)) {
@@ -43,7 +43,7 @@ void List(const GlobalOptions& options, bool json) {
 }
 
 void Show(const GlobalOptions& options, const std::string& name, bool json) {
-  store::Connection db = OpenStore(options);
+  store::Connection db = OpenStore(options, StoreAccess::kRead);
   const store::StudyRecord study = store::LoadStudy(db, name);
   const auto samples = store::ListSamples(db, study.id);
   store::StudyProgress progress;
@@ -70,7 +70,8 @@ void Show(const GlobalOptions& options, const std::string& name, bool json) {
     }
     conditions.Add({TextCell(c.condition.name), TextCell(parameters)});
   }
-  // sample_id is what v_evaluations.sample_id and `fit --test-sample` use; ordinal counts per study.
+  // sample_id is what v_evaluations.sample_id and `fit --test-sample` use; ordinal counts per
+  // study.
   TablePrinter sample_table(
       {"sample_id", "ordinal", "generator", "seed", "size", "phi_p", "min_distance"});
   for (const auto& s : samples) {

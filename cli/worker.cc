@@ -46,6 +46,14 @@ void InstallSignalHandlers() {
   sigaction(SIGTERM, &action, nullptr);
 }
 
+// The heartbeat's and the progress reporter's own connections: the file was checked by the claimer
+// (OpenStore), and if it has gone since, nothing may create an empty one in its place.
+store::Connection OpenExisting(const std::string& db_path) {
+  store::ConnectionOptions existing;
+  existing.create = false;
+  return store::Connection::Open(db_path, existing);
+}
+
 double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
@@ -54,7 +62,7 @@ double Seconds(std::chrono::steady_clock::time_point since) {
 class Heartbeat {
  public:
   Heartbeat(const std::string& db_path, double lease_s)
-      : db_(store::Connection::Open(db_path)), lease_s_(lease_s), thread_([this] { Loop(); }) {}
+      : db_(OpenExisting(db_path)), lease_s_(lease_s), thread_([this] { Loop(); }) {}
   ~Heartbeat() {
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -174,7 +182,7 @@ class ProgressReporter {
 
  private:
   void Loop() {
-    store::Connection db = store::Connection::Open(options_.db_path);
+    store::Connection db = OpenExisting(options_.db_path);
     const auto start = std::chrono::steady_clock::now();
     long long first_finished = -1;
     std::unique_lock<std::mutex> lock(mutex_);
@@ -207,8 +215,7 @@ class ProgressReporter {
 
 WorkerCounts RunClaimer(const WorkerOptions& options, int index) {
   WorkerCounts counts;
-  store::Connection db = store::Connection::Open(options.db_path);
-  store::EnsureCurrentSchema(db);
+  store::Connection db = OpenStore(options.db_path, StoreAccess::kWrite);
   store::ClaimRequest request;
   request.study_id = StudyFilter(db, options);
   request.worker = fmt::format("w{}-{}", index, getpid());
@@ -283,8 +290,7 @@ int RunWorker(const WorkerOptions& options) {
   std::optional<std::int64_t> study_id;
   {
     // Validate the scope (and the schema) before starting anything.
-    store::Connection db = store::Connection::Open(options.db_path);
-    store::EnsureCurrentSchema(db);
+    store::Connection db = OpenStore(options.db_path, StoreAccess::kWrite);
     study_id = StudyFilter(db, options);
   }
   InstallSignalHandlers();

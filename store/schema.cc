@@ -82,8 +82,9 @@ void EnsureCurrentSchema(Connection& connection) {
   }
   if (version == 0 && !HasForeignTables(connection)) {
     if (connection.read_only()) {
-      throw NotFoundError(
-          fmt::format("'{}' is not a rotorstudy database (empty)", connection.path()));
+      throw NotFoundError(fmt::format(
+          "'{}' is empty, not a rotorstudy database; `rotorstudy study create` makes one",
+          connection.path()));
     }
     Upgrade(connection);
     return;

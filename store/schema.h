@@ -24,8 +24,9 @@ struct UpgradeSummary {
 // step re-reads the version inside its BEGIN IMMEDIATE transaction.
 UpgradeSummary Upgrade(Connection& connection);
 
-// For every command but `db upgrade`: a new empty file gets the whole schema; the current version
-// passes; a newer database or an older non-empty one throws SchemaVersionError with the fix.
+// For every command but `db upgrade`: a new empty file gets the whole schema (on a read-only
+// connection it is refused with NotFoundError instead); the current version passes; a newer
+// database or an older non-empty one throws SchemaVersionError with the fix.
 void EnsureCurrentSchema(Connection& connection);
 
 }  // namespace rotorstudy::store

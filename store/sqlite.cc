@@ -163,13 +163,22 @@ Connection::~Connection() {
 }
 
 Connection Connection::Open(const std::string& path, const ConnectionOptions& options) {
+  if (path.empty()) throw InputError("the database path is empty");
   sqlite3* db = nullptr;
   int flags = SQLITE_OPEN_NOMUTEX | SQLITE_OPEN_URI;
-  flags |= options.read_only ? SQLITE_OPEN_READONLY : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+  if (options.read_only) {
+    flags |= SQLITE_OPEN_READONLY;
+  } else {
+    flags |= SQLITE_OPEN_READWRITE | (options.create ? SQLITE_OPEN_CREATE : 0);
+  }
   const int rc = sqlite3_open_v2(path.c_str(), &db, flags, nullptr);
   if (rc != SQLITE_OK) {
     std::string message = db ? sqlite3_errmsg(db) : sqlite3_errstr(rc);
     sqlite3_close_v2(db);
+    const bool may_create = options.create && !options.read_only;
+    if ((rc & 0xff) == SQLITE_CANTOPEN && !may_create && access(path.c_str(), F_OK) != 0) {
+      throw NotFoundError(fmt::format("no database at '{}'", path));
+    }
     throw StoreError(fmt::format("cannot open database '{}': {}", path, message));
   }
   sqlite3_extended_result_codes(db, 1);
@@ -223,6 +232,8 @@ Statement Connection::Cached(const std::string& sql) {
   }
   return Statement(*this, it->second, false);
 }
+
+bool Connection::writable() const { return sqlite3_db_readonly(db_, "main") == 0; }
 
 std::int64_t Connection::LastInsertRowId() const { return sqlite3_last_insert_rowid(db_); }
 int Connection::Changes() const { return sqlite3_changes(db_); }

@@ -69,14 +69,18 @@ class Statement {
 
 struct ConnectionOptions {
   bool read_only = false;
+  // Read-write only: create the file when it does not exist. A read-only open never creates one.
+  // Without creation a missing file is refused with NotFoundError ("no database at 'PATH'").
+  bool create = true;
   // How long one statement may wait for a lock before SQLITE_BUSY surfaces.
   int busy_timeout_ms = 60000;
 };
 
 class Connection {
  public:
-  // Opens (and for read-write, creates) the database file, sets WAL, synchronous=NORMAL,
-  // foreign keys on, and the jittered busy handler.
+  // Opens (and for read-write with options.create, creates) the database file, sets WAL,
+  // synchronous=NORMAL, foreign keys on, and the jittered busy handler. An empty path (which
+  // SQLite would take for a throw-away temporary database) is refused with InputError.
   static Connection Open(const std::string& path, const ConnectionOptions& options = {});
   Connection(Connection&& other) noexcept;
   Connection& operator=(Connection&&) = delete;
@@ -94,6 +98,8 @@ class Connection {
   int Changes() const;
   bool InTransaction() const;
   bool read_only() const { return read_only_; }
+  // False when the file itself cannot be written (opened read-only, or write-protected).
+  bool writable() const;
   const std::string& path() const { return path_; }
   sqlite3* raw() const { return db_; }
 

@@ -98,7 +98,9 @@ TEST_F(FaultCli, ClaimAndWriteBackSurviveAFaultAtEveryStatement) {
 // `db upgrade` then yields exactly the schema of a file that never saw a fault.
 TEST_F(FaultCli, EveryMigrationIsAllOrNothing) {
   const std::string reference = dir_.File("reference.db");
-  MustSucceed(RunBinary({"--db", reference, "study", "list"}, {}, dir_.path()));
+  // Only `study create` makes a file; `db upgrade` gives an empty one the whole schema.
+  std::ofstream(reference).close();
+  MustSucceed(RunBinary({"--db", reference, "db", "upgrade"}, {}, dir_.path()));
   const std::string schema_sql =
       "SELECT group_concat(type || ':' || name || ':' || coalesce(sql, ''), char(10)) FROM (SELECT "
       "* FROM sqlite_schema ORDER BY type, name)";
@@ -109,7 +111,8 @@ TEST_F(FaultCli, EveryMigrationIsAllOrNothing) {
     for (int k = 1; k <= kMaxStatements && !completed; ++k) {
       const std::string context = fmt::format("migrate:{}:{}", k, mode);
       for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(db_ + suffix);
-      const RunResult faulty = Rs({"study", "list"}, {{"ROTORSTUDY_FAULT", context}});
+      std::ofstream(db_).close();
+      const RunResult faulty = Rs({"db", "upgrade"}, {{"ROTORSTUDY_FAULT", context}});
       completed = faulty.exit_code == 0;
       {
         Db db(db_);

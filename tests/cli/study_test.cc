@@ -91,7 +91,7 @@ TEST_F(StudyCli, UsageErrorsExitWithTwo) {
 }
 
 TEST_F(StudyCli, NewerDatabaseIsRefusedAndLeftAlone) {
-  MustSucceed(Rs({"study", "list"}));
+  MustSucceed(Rs({"study", "create", "--spec", Example("branin.toml")}));
   {
     Db db(db_);
     db.Exec("PRAGMA user_version = 999");
@@ -106,7 +106,7 @@ TEST_F(StudyCli, NewerDatabaseIsRefusedAndLeftAlone) {
 }
 
 TEST_F(StudyCli, DbUpgradeOnACurrentDatabaseSaysSo) {
-  MustSucceed(Rs({"study", "list"}));
+  MustSucceed(Rs({"study", "create", "--spec", Example("branin.toml")}));
   const RunResult r = Rs({"db", "upgrade"});
   MustSucceed(r);
   EXPECT_NE(r.out.find("is current"), std::string::npos);
