@@ -5,6 +5,7 @@
 #include "cli/blade_modes.h"
 #include "cli/blade_stability.h"
 #include "cli/command_table.h"
+#include "cli/option_range.h"
 
 namespace rotorstudy::cli {
 
@@ -34,10 +35,13 @@ void SetupBlade(CLI::App& command, GlobalOptions& options) {
       ->capture_default_str();
   stability->add_option("--thrust", sargs->thrust_coefficient, "C_T of the analysis")
       ->capture_default_str();
-  stability->add_option("--ct", sargs->ct, "root-locus sweep start:stop:step in C_T/sigma, e.g. 0.01:0.10:0.01");
+  stability->add_option("--ct", sargs->ct,
+                        "root-locus sweep start:stop:step in C_T/sigma, e.g. 0.01:0.10:0.01");
   stability->add_option("--plot", sargs->plot_path, "write the root locus (SVG) here");
   stability->add_flag("--json", sargs->json, "JSON output");
-  stability->callback([&options, sargs] { options.exit_code = RunBladeStability(*sargs, std::cout); });
+  SetRanges(*stability, {{"--thrust", RealIn({0.0, 0.05, false, true})}});
+  stability->callback(
+      [&options, sargs] { options.exit_code = RunBladeStability(*sargs, std::cout); });
 }
 
 }  // namespace rotorstudy::cli

@@ -153,10 +153,11 @@ BladeModesSpec ReadBladeModesSpec(const std::string& path) {
 
 RpmRange ParseRpmRange(const std::string& text) {
   const std::vector<double> v = ParseColonNumbers("rpm", text, "start:stop:step");
-  if (v.size() != 3 || !(v[0] >= 0.0) || !(v[1] >= v[0]) || !(v[2] > 0.0) ||
+  if (v.size() != 3 || !(v[0] >= 0.0) || !(v[1] >= v[0]) || !(v[1] <= 20000.0) || !(v[2] > 0.0) ||
       (v[1] - v[0]) / v[2] > 10000.0) {
     throw UsageError(fmt::format(
-        "--rpm '{}' must be start:stop:step with 0 <= start <= stop, step > 0, at most 10000 steps",
+        "--rpm '{}' must be start:stop:step with 0 <= start <= stop <= 20000, step > 0, at most "
+        "10000 steps",
         text));
   }
   return {v[0], v[1], v[2]};

@@ -18,6 +18,7 @@
 #include "cli/command_table.h"
 #include "cli/ego_history.h"
 #include "cli/ego_settings.h"
+#include "cli/option_range.h"
 #include "cli/study_support.h"
 #include "cli/table_output.h"
 #include "cli/worker.h"
@@ -564,6 +565,18 @@ void SetupEgo(CLI::App& command, GlobalOptions& options) {
       sub->add_option("--weight", args->overrides.weight,
                       "weighted-sum W of the first objective (multi_objective = weighted-sum)");
       sub->add_option("--wall-time", args->overrides.wall_time_s, "stop after this many seconds");
+    }
+    // The flags' ranges: the spec's [ego] ranges (problem::EgoLimits), checked while parsing.
+    using problem::EgoLimits;
+    SetRanges(*sub, {{"--jobs", IntegerIn(0, kMaxJobs)}});
+    if (!resume) {
+      SetRanges(*sub, {{"--batch", IntegerIn(1, EgoLimits::kMaxBatch)},
+                       {"--max-iterations", IntegerIn(1, EgoLimits::kMaxIterations)},
+                       {"--max-evaluations", IntegerIn(0, EgoLimits::kMaxEvaluations)},
+                       {"--initial", IntegerIn(1, EgoLimits::kMaxInitialSamples, "points")},
+                       {"--w-schedule", RealIn({0.0, 1.0})},
+                       {"--weight", RealIn({0.0, 1.0})},
+                       {"--wall-time", RealIn({0.0, EgoLimits::kMaxWallTimeSeconds}, "seconds")}});
     }
     sub->callback([&options, args] { options.exit_code = RunEgo(options, *args); });
   }

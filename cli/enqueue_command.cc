@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "cli/command_table.h"
+#include "cli/option_range.h"
 #include "cli/study_support.h"
 #include "cli/table_output.h"
 #include "engine/core/errors.h"
@@ -145,6 +146,7 @@ void SetupEnqueue(CLI::App& command, GlobalOptions& options) {
   command.add_option("--csv", args->csv, "CSV file whose header names the design variables");
   command.add_option("--priority", args->priority, "queue priority (higher runs first)");
   command.add_flag("--json", args->json, "JSON output");
+  SetRanges(command, {{"--priority", IntegerIn(-kMaxPriority, kMaxPriority)}});
   command.callback([&options, args] { Run(options, *args); });
 }
 

@@ -9,6 +9,7 @@
 
 #include "cli/command_table.h"
 #include "cli/fit_support.h"
+#include "cli/option_range.h"
 #include "cli/table_output.h"
 #include "engine/core/errors.h"
 #include "engine/sbo/surrogates/surrogate.h"
@@ -398,6 +399,13 @@ void SetupFit(CLI::App& command, GlobalOptions& options) {
   command.add_option("--predictions", args->predictions,
                      "where to write those predictions (the format of `predict`)");
   command.add_flag("--json", args->json, "JSON output (the new fit's id and errors)");
+  const double kMaxReal = std::numeric_limits<double>::max();
+  SetRanges(command, {{"--test-sample", RecordId()},
+                      {"--normalizer", RealIn({0.0, kMaxReal, true})},
+                      {"--seed", SeedValue()},
+                      {"--component-fits", RecordId()},
+                      {"--k-s", RealIn({0.0, 1e6})},
+                      {"--k-m", RealIn({0.0, 1e6})}});
   command.callback([&options, args] { RunFit(options, *args); });
 }
 
@@ -417,6 +425,7 @@ void SetupPredict(CLI::App& command, GlobalOptions& options) {
   command.add_option("--points", args->points, "CSV whose header names the fit's input variables")
       ->required();
   command.add_flag("--json", args->json, "JSON output instead of CSV");
+  SetRanges(command, {{"--fit", RecordId()}});
   command.callback([&options, args] { RunPredict(options, *args); });
 }
 

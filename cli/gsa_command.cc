@@ -9,6 +9,7 @@
 
 #include "cli/command_table.h"
 #include "cli/fit_support.h"
+#include "cli/option_range.h"
 #include "cli/table_output.h"
 #include "engine/core/errors.h"
 #include "engine/core/seed.h"
@@ -287,6 +288,12 @@ void SetupGsa(CLI::App& command, GlobalOptions& options) {
                      "where eliminated variables are fixed: optimum (the fit's latest recorded "
                      "optimum, default) or center");
   command.add_flag("--json", args->json, "JSON output");
+  SetRanges(command, {{"--fit", RecordId()},
+                      {"--samples", IntegerIn(2, 1 << 20)},
+                      {"--bootstrap", IntegerIn(0, 10000)},
+                      {"--confidence", RealIn({0.0, 1.0, true, true})},
+                      {"--seed", SeedValue()},
+                      {"--eliminate", RealIn({0.0, 1.0, true, true})}});
   command.callback([&options, args] { RunGsa(options, *args); });
 }
 

@@ -12,6 +12,7 @@
 
 #include "cli/command_table.h"
 #include "cli/fit_support.h"
+#include "cli/option_range.h"
 #include "cli/study_support.h"
 #include "cli/table_output.h"
 #include "engine/core/errors.h"
@@ -549,6 +550,14 @@ void SetupOptimize(CLI::App& command, GlobalOptions& options) {
                      "seed (default: derived from the study seed and the run's ordinal)");
   command.add_option("--run", args->run, "show a recorded run with predicted and actual values");
   command.add_flag("--json", args->json, "JSON output");
+  SetRanges(command, {{"--fit", RecordId()},
+                      {"--max-evaluations", IntegerIn(1, 10000000)},
+                      {"--local-evaluations", IntegerIn(0, 10000000)},
+                      {"--islands", IntegerIn(1, 64)},
+                      {"--population", IntegerIn(5, 10000)},
+                      {"--priority", IntegerIn(-kMaxPriority, kMaxPriority)},
+                      {"--seed", SeedValue()},
+                      {"--run", RecordId()}});
   command.callback([&options, args] { RunOptimize(options, *args); });
 }
 

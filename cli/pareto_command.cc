@@ -9,6 +9,7 @@
 
 #include "cli/command_table.h"
 #include "cli/ego_history.h"
+#include "cli/option_range.h"
 #include "cli/study_support.h"
 #include "cli/svg_plot.h"
 #include "cli/table_output.h"
@@ -169,6 +170,7 @@ void SetupPareto(CLI::App& command, GlobalOptions& options) {
       ->delimiter(',');
   command.add_option("--plot", args->plot, "write the front (first two objectives) as SVG");
   command.add_flag("--json", args->json, "JSON output");
+  SetRanges(command, {{"--reference", RealIn({})}});
   command.callback([&options, args] { Run(options, *args); });
 }
 

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command_table.h"
+#include "cli/option_range.h"
 #include "cli/table_output.h"
 #include "engine/core/errors.h"
 #include "engine/core/seed.h"
@@ -21,12 +22,11 @@ struct SampleArgs {
   std::optional<std::uint64_t> seed;
   bool augment = false;
   int priority = 0;
-  int iterations = 0;
+  std::optional<int> iterations;  // default: OlhOptions' (60)
   bool json = false;
 };
 
 void Run(const GlobalOptions& options, const SampleArgs& args) {
-  if (args.olh < 1) throw UsageError("--olh N needs N >= 1 points");
   store::Connection db = OpenStore(options);
   const store::StudyRecord study = store::LoadStudy(db, args.study);
   const int ordinal = store::NextSampleOrdinal(db, study.id);
@@ -34,13 +34,20 @@ void Run(const GlobalOptions& options, const SampleArgs& args) {
   const int d = static_cast<int>(study.space.dimension());
 
   sbo::OlhOptions olh;
-  if (args.iterations > 0) olh.max_outer_iterations = args.iterations;
+  if (args.iterations) olh.max_outer_iterations = *args.iterations;
   sbo::OlhDesign design;
   std::string generator = "olh-ese";
   if (args.augment) {
     const std::vector<DesignVector> existing = store::SampledPoints(db, study.id);
     if (existing.empty())
       throw InputError(fmt::format("study '{}' has no sample to augment", study.name));
+    if (existing.size() + static_cast<std::size_t>(args.olh) >
+        static_cast<std::size_t>(sbo::kMaxOlhPoints)) {
+      throw InputError(fmt::format(
+          "--augment --olh {}: the study's samples hold {} points and an augmented design has at "
+          "most {}",
+          args.olh, existing.size(), sbo::kMaxOlhPoints));
+    }
     Eigen::MatrixXd unit(static_cast<Eigen::Index>(existing.size()), d);
     for (std::size_t i = 0; i < existing.size(); ++i) {
       const std::vector<double> u = study.space.ToUnit(existing[i]);
@@ -112,6 +119,10 @@ void SetupSample(CLI::App& command, GlobalOptions& options) {
   command.add_option("--iterations", args->iterations,
                      "outer iterations of the ESE optimizer (default 60)");
   command.add_flag("--json", args->json, "JSON output");
+  SetRanges(command, {{"--olh", IntegerIn(1, sbo::kMaxOlhPoints, "points")},
+                      {"--seed", SeedValue()},
+                      {"--priority", IntegerIn(-kMaxPriority, kMaxPriority)},
+                      {"--iterations", IntegerIn(1, 10000)}});
   command.callback([&options, args] { Run(options, *args); });
 }
 

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "cli/command_table.h"
+#include "cli/option_range.h"
 #include "cli/study_support.h"
 #include "engine/core/errors.h"
 #include "store/queue.h"
@@ -211,9 +212,29 @@ class ProgressReporter {
   std::thread thread_;
 };
 
+// The ranges of the worker's flags (SetupWorker) again, for callers that build WorkerOptions
+// themselves (ego run): a lease beyond a day overflows the heartbeat's timed wait into a spin.
+void CheckWorkerOptions(const WorkerOptions& options, int min_jobs) {
+  if (options.jobs < min_jobs || options.jobs > kMaxJobs) {
+    throw UsageError(
+        fmt::format("--jobs: {} is not in [{}, {}]", options.jobs, min_jobs, kMaxJobs));
+  }
+  if (!(options.lease_s >= 1.0 && options.lease_s <= kMaxLeaseSeconds)) {
+    throw UsageError(
+        fmt::format("--lease: {} is not in [1, {}] seconds", options.lease_s, kMaxLeaseSeconds));
+  }
+  if (!(options.poll_s >= 0.001 && options.poll_s <= 3600.0)) {
+    throw UsageError(fmt::format("--poll: {} is not in [0.001, 3600] seconds", options.poll_s));
+  }
+  if (options.max_evaluations < 0) {
+    throw UsageError(fmt::format("--max-evaluations: {} is not >= 0", options.max_evaluations));
+  }
+}
+
 }  // namespace
 
 WorkerCounts RunClaimer(const WorkerOptions& options, int index) {
+  CheckWorkerOptions(options, 0);
   WorkerCounts counts;
   store::Connection db = OpenStore(options.db_path, StoreAccess::kWrite);
   store::ClaimRequest request;
@@ -285,8 +306,7 @@ WorkerCounts RunClaimer(const WorkerOptions& options, int index) {
 }
 
 int RunWorker(const WorkerOptions& options) {
-  if (options.jobs < 1 || options.jobs > 256) throw UsageError("--jobs must be between 1 and 256");
-  if (!(options.lease_s >= 1.0)) throw UsageError("--lease must be at least 1 second");
+  CheckWorkerOptions(options, 1);
   std::optional<std::int64_t> study_id;
   {
     // Validate the scope (and the schema) before starting anything.
@@ -368,6 +388,7 @@ int RunWorker(const WorkerOptions& options) {
 }
 
 std::vector<int> StartBackgroundClaimers(const WorkerOptions& options) {
+  CheckWorkerOptions(options, 0);
   std::vector<int> pids;
   for (int i = 0; i < options.jobs; ++i) {
     const pid_t pid = fork();
@@ -416,6 +437,11 @@ void SetupWorker(CLI::App& command, GlobalOptions& options) {
       ->capture_default_str();
   command.add_option("--max-evaluations", args->max_evaluations,
                      "stop each claimer after this many claims (0 = no limit)");
+  SetRanges(command, {{"--jobs", IntegerIn(1, kMaxJobs)},
+                      {"--lease", RealIn({1.0, kMaxLeaseSeconds}, "seconds")},
+                      {"--poll", RealIn({0.001, 3600.0}, "seconds")},
+                      {"--max-evaluations",
+                       IntegerIn(0, std::numeric_limits<std::int64_t>::max(), "claims")}});
   command.callback([&options, args, study] {
     WorkerOptions run = *args;
     run.db_path = options.db_path;

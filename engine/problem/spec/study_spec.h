@@ -13,6 +13,7 @@
 #include "engine/core/design_space.h"
 #include "engine/core/evaluation.h"
 #include "engine/problem/rotor/structural_constraints.h"
+#include "engine/sbo/doe/olh.h"
 
 namespace rotorstudy::problem {
 
@@ -25,6 +26,18 @@ struct CommandSpec {
   std::string version;            // user's version tag; part of the evaluator identity
   std::string working_directory;  // absolute; defaults to the spec file's directory
 };
+
+// Ranges of the [ego] settings (docs/spec.md); the `ego run` flags that override them use the same.
+struct EgoLimits {
+  static constexpr int kMaxInitialSamples = sbo::kMaxOlhPoints;
+  static constexpr int kMaxBatch = 1000;
+  static constexpr int kMaxIterations = 100000;
+  static constexpr int kMaxEvaluations = 100000000;
+  static constexpr double kMaxWallTimeSeconds = 31536000.0;  // a year
+};
+
+// Longest timeout_s of a command study's one run: 30 days.
+inline constexpr double kMaxCommandTimeoutSeconds = 2592000.0;
 
 // The [ego] section: settings of `rotorstudy ego run` (docs/spec.md). Flags of the command
 // override them; the resolved settings are frozen with each run.

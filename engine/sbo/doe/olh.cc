@@ -308,6 +308,10 @@ Eigen::MatrixXd RandomLatinHypercube(int n, int d, std::uint64_t seed) {
 
 OlhDesign OptimalLatinHypercube(int n, int d, std::uint64_t seed, const OlhOptions& options) {
   CheckSize(n, d, "OptimalLatinHypercube");
+  if (n > kMaxOlhPoints) {
+    throw InputError(
+        fmt::format("OptimalLatinHypercube: n = {} exceeds {} points", n, kMaxOlhPoints));
+  }
   ThrowIfInvalid(options);
   Rng rng(seed);
   Eigen::MatrixXd grid = RandomGrid(n, d, rng);
@@ -337,6 +341,10 @@ OlhDesign AugmentLatinHypercube(const Eigen::MatrixXd& existing, int m, std::uin
   const int d = static_cast<int>(existing.cols());
   if (d < 1) throw InputError("AugmentLatinHypercube: the existing design has no columns");
   if (m < 0) throw InputError(fmt::format("AugmentLatinHypercube: m = {} must be >= 0", m));
+  if (static_cast<long long>(n0) + m > kMaxOlhPoints) {
+    throw InputError(fmt::format("AugmentLatinHypercube: {} existing and {} new points exceed {}",
+                                 n0, m, kMaxOlhPoints));
+  }
   for (int k = 0; k < d; ++k) {
     for (int i = 0; i < n0; ++i) {
       const double u = existing(i, k);

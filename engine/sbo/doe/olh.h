@@ -34,6 +34,12 @@ double MinPairwiseDistance(const Eigen::MatrixXd& points);
 // design for the same seed. n >= 1 and d >= 1 (else InputError).
 Eigen::MatrixXd RandomLatinHypercube(int n, int d, std::uint64_t seed);
 
+// The most points an optimized (or augmented) design may have. The search keeps two n x n double
+// matrices (squared distances and phi_p terms, 16 n^2 bytes) and the final summary another n^2 / 2
+// distances, so memory grows as 20 n^2 bytes: 2 GB at this cap, 200 GB at 10^5 (where the
+// allocation fails). Every caller (sample --olh, ego's initial design) refuses more up front.
+inline constexpr int kMaxOlhPoints = 10000;
+
 enum class OlhTermination : int {
   kMaxOuterIterations = 0,  // ran max_outer_iterations outer iterations
   kStalled = 1,             // max_stalled_outer_iterations passed without improvement
@@ -95,7 +101,7 @@ struct OlhDesign {
 // RandomLatinHypercube(n, d, seed). Deterministic, no clock: the same arguments give the same
 // bits. Across platforms too as far as IEEE arithmetic goes; the one libm call on the search path
 // is std::pow for the 1/p-th root of the phi_p sum (and for the terms when p is not an integer).
-// n >= 1, d >= 1 and valid options, else InputError.
+// 1 <= n <= kMaxOlhPoints, d >= 1 and valid options, else InputError.
 OlhDesign OptimalLatinHypercube(int n, int d, std::uint64_t seed, const OlhOptions& options = {});
 
 // Adds m points to `existing` (n0 x d in [0, 1]) without moving it. With N = n0 + m, in every
@@ -113,7 +119,8 @@ OlhDesign OptimalLatinHypercube(int n, int d, std::uint64_t seed, const OlhOptio
 //     n0-stratum is then a union of N / n0 whole N-strata.
 // Otherwise existing points share N-strata and the union cannot be Latin; the new points still
 // never share a stratum with an existing point or with each other.
-// existing.cols() >= 1, m >= 0, values finite in [0, 1] and valid options, else InputError.
+// existing.cols() >= 1, m >= 0, n0 + m <= kMaxOlhPoints, values finite in [0, 1] and valid
+// options, else InputError.
 // Summary phi_p and min_distance are of the union (phi_p = +inf if existing points coincide).
 OlhDesign AugmentLatinHypercube(const Eigen::MatrixXd& existing, int m, std::uint64_t seed,
                                 const OlhOptions& options = {});
