@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <map>
 #include <set>
@@ -155,19 +156,41 @@ ResolvedStudy ResolveStudy(const StudySpec& spec) {
 DesignVector ParseDesign(const ResolvedStudy& study, const std::string& text) {
   auto named = study.named_designs.find(text);
   if (named != study.named_designs.end()) return named->second;
+  // Exactly one number per variable: every field (blank ones and the empty field after a trailing
+  // comma included) must be a whole finite number, surrounding blanks allowed.
+  const std::size_t dimension = study.space.dimension();
+  auto refuse = [&](const std::string& why) {
+    std::string names;
+    for (const auto& [n, x] : study.named_designs) names += (names.empty() ? "" : ", ") + n;
+    return InputError(fmt::format(
+        "'{}' is neither a named design ({}) nor a comma-separated list of {} numbers: {}", text,
+        names.empty() ? "none defined" : names, dimension, why));
+  };
+  std::vector<std::string> fields;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = text.find(',', start);
+    fields.push_back(text.substr(start, comma == std::string::npos ? comma : comma - start));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  if (fields.size() != dimension) {
+    throw refuse(fmt::format("it has {} field{}", fields.size(), fields.size() == 1 ? "" : "s"));
+  }
   std::vector<double> values;
-  std::stringstream stream(text);
-  std::string item;
-  while (std::getline(stream, item, ',')) {
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    const std::string& field = fields[i];
+    const std::size_t first = field.find_first_not_of(" \t");
+    if (first == std::string::npos) throw refuse(fmt::format("field {} is blank", i + 1));
+    const std::size_t last = field.find_last_not_of(" \t");
+    const std::string number = field.substr(first, last - first + 1);
     char* end = nullptr;
-    const double value = std::strtod(item.c_str(), &end);
-    while (end != nullptr && *end == ' ') ++end;
-    if (item.empty() || end == item.c_str() || *end != '\0') {
-      std::string names;
-      for (const auto& [n, x] : study.named_designs) names += (names.empty() ? "" : ", ") + n;
-      throw InputError(fmt::format(
-          "'{}' is neither a named design ({}) nor a comma-separated list of {} numbers", text,
-          names.empty() ? "none defined" : names, study.space.dimension()));
+    const double value = std::strtod(number.c_str(), &end);
+    if (end != number.c_str() + number.size()) {
+      throw refuse(fmt::format("field {} '{}' is not a number", i + 1, number));
+    }
+    if (!std::isfinite(value)) {
+      throw refuse(fmt::format("field {} '{}' is not finite", i + 1, number));
     }
     values.push_back(value);
   }

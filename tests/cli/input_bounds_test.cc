@@ -1,6 +1,7 @@
 // Out-of-range input is refused with one line before anything is written: every numeric flag
-// (exit 2, "--flag: VALUE is not …"). Each case runs the real binary on a study with a sample and
-// checks that the database holds the same: schema, user_version and every row of every table.
+// (exit 2, "--flag: VALUE is not …") and malformed --point vectors (exit 1). Each case runs the
+// real binary on a study with a sample and checks that the database holds the same: schema,
+// user_version and every row of every table.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -163,6 +164,44 @@ TEST_F(InputBoundsCli, FlagsAtTheEdgesOfTheirRangesAreAccepted) {
                   "--max-evaluations=0"}));
   Db db(db_);
   EXPECT_EQ(db.Int("SELECT count(*) FROM evaluation WHERE status <> 2"), 0);
+}
+
+struct PointCase {
+  const char* point;
+  const char* expected;  // in the one-line message
+};
+
+TEST_F(InputBoundsCli, MalformedPointsAreRefusedWithOneLine) {
+  const std::string before = Fingerprint();
+  const std::vector<PointCase> cases = {
+      {"  ,  ", "field 1 is blank"},
+      {",", "field 1 is blank"},
+      {"1,2,", "it has 3 fields"},
+      {",1,2", "it has 3 fields"},
+      {"1,,2", "it has 3 fields"},
+      {"1, ", "field 2 is blank"},
+      {"1", "it has 1 field"},
+      {"1,2,3", "it has 3 fields"},
+      {"", "it has 1 field"},
+      {"nan,1", "field 1 'nan' is not finite"},
+      {"1,inf", "field 2 'inf' is not finite"},
+      {"1e999,1", "field 1 '1e999' is not finite"},
+      {"1,2x", "field 2 '2x' is not a number"},
+      {"1,-", "field 2 '-' is not a number"},
+      {"1;2", "it has 1 field"},
+      {"100,1", "outside its bounds"},
+  };
+  for (const auto& c : cases) {
+    const RunResult r = Rs({"enqueue", "branin", "--point", c.point});
+    EXPECT_EQ(r.exit_code, 1) << "'" << c.point << "': " << r.err;
+    EXPECT_EQ(LineCount(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find(c.expected), std::string::npos)
+        << "'" << c.point << "': expected '" << c.expected << "' in: " << r.err;
+    EXPECT_EQ(Fingerprint(), before) << "'" << c.point << "' changed the database";
+  }
+  // Blanks around the numbers are fine.
+  MustSucceed(Rs({"enqueue", "branin", "--point", " 1 , 2 "}));
+  EXPECT_EQ(Db(db_).Int("SELECT count(*) FROM evaluation WHERE origin = 'enqueue'"), 1);
 }
 
 // The cap on --olh is the memory of the search, not a guess: a design at the cap is built.
