@@ -1,7 +1,7 @@
 // Out-of-range input is refused with one line before anything is written: every numeric flag
-// (exit 2, "--flag: VALUE is not …") and malformed --point vectors (exit 1). Each case runs the
-// real binary on a study with a sample and checks that the database holds the same: schema,
-// user_version and every row of every table.
+// (exit 2, "--flag: VALUE is not …"), malformed --point vectors and out-of-range spec settings
+// (exit 1). Each case runs the real binary on a study with a sample and checks that the database
+// holds the same: schema, user_version and every row of every table.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -202,6 +202,57 @@ TEST_F(InputBoundsCli, MalformedPointsAreRefusedWithOneLine) {
   // Blanks around the numbers are fine.
   MustSucceed(Rs({"enqueue", "branin", "--point", " 1 , 2 "}));
   EXPECT_EQ(Db(db_).Int("SELECT count(*) FROM evaluation WHERE origin = 'enqueue'"), 1);
+}
+
+struct SpecCase {
+  const char* problem_and_more;  // appended to a [study] section
+  const char* expected;
+};
+
+TEST_F(InputBoundsCli, OutOfRangeSpecSettingsAreRefusedWithOneLine) {
+  const std::string before = Fingerprint();
+  const std::string rosenbrock = "[problem]\nkind = \"benchmark\"\nfunction = \"rosenbrock\"\n";
+  const std::string branin = "[problem]\nkind = \"benchmark\"\nfunction = \"branin\"\n";
+  auto command = [](const std::string& timeout) {
+    return "[problem]\nkind = \"command\"\nargv = [\"true\"]\ntimeout_s = " + timeout +
+           "\n[[design_variables]]\nname = \"t\"\nlower = 0.0\nupper = 1.0\n[[outputs]]\n"
+           "name = \"y\"\n";
+  };
+  const std::vector<std::pair<std::string, std::string>> specs = {
+      {rosenbrock + "dimension = 0\n",
+       "bad.toml:7: problem.dimension: 0 is not between 1 and 1000"},
+      {rosenbrock + "dimension = -1\n", "problem.dimension: -1 is not between 1 and 1000"},
+      {rosenbrock + "dimension = 1001\n", "problem.dimension: 1001 is not between 1 and 1000"},
+      {rosenbrock + "dimension = 1\n", "dimension 1 is outside [2, 1000]"},
+      {branin + "dimension = 3\n", "has dimension 2 only, not 3"},
+      {command("1e300"), "problem.timeout_s: 1e+300 is not in (0, 2592000] seconds"},
+      {command("0"), "problem.timeout_s: 0 is not in (0, 2592000] seconds"},
+      {branin + "[ego]\nbatch = 0\n", "ego.batch: 0 is not between 1 and 1000"},
+      {branin + "[ego]\nbatch = 1001\n", "ego.batch: 1001 is not between 1 and 1000"},
+      {branin + "[ego]\nmax_iterations = 0\n", "ego.max_iterations: 0 is not between 1 and 100000"},
+      {branin + "[ego]\nmin_iterations = 0\n", "ego.min_iterations: 0 is not between"},
+      {branin + "[ego]\nmax_evaluations = -1\n", "ego.max_evaluations: -1 is not between"},
+      {branin + "[ego]\ninitial_samples = 0\n",
+       "ego.initial_samples: 0 is not between 1 and 10000"},
+      {branin + "[ego]\ninitial_samples = 10001\n", "ego.initial_samples: 10001 is not between"},
+      {branin + "[ego]\nwall_time_s = inf\n", "ego.wall_time_s"},
+      {branin + "[ego]\nwall_time_s = 1e9\n",
+       "ego.wall_time_s: 1000000000 is not in [0, 31536000]"},
+      {branin + "[ego]\nei_tolerance = 2.0\n", "ego.ei_tolerance: 2 is not in [0, 1]"},
+      {branin + "[ego]\nreference_point = [inf]\n", "ego.reference_point: must be finite"},
+      {branin + "[designs]\na = [nan, 1.0]\n", "designs.a: must be finite"},
+      {branin + "[queue]\nmax_attempts = 0\n", "queue.max_attempts"},
+  };
+  for (const auto& [body, expected] : specs) {
+    std::string text = "[study]\nname = \"s\"\nseed = 1\n" + body;
+    const std::string path = WriteFile("bad.toml", text);
+    const RunResult r = Rs({"study", "create", "--spec", path});
+    EXPECT_EQ(r.exit_code, 1) << text << r.err;
+    EXPECT_EQ(LineCount(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find(expected), std::string::npos)
+        << text << "expected '" << expected << "' in: " << r.err;
+  }
+  EXPECT_EQ(Fingerprint(), before);
 }
 
 // The cap on --olh is the memory of the search, not a guess: a design at the cap is built.

@@ -249,18 +249,31 @@ void ReadEgo(const SpecReader& reader, const toml::table& ego, EgoSpec* out) {
     }
     return static_cast<int>(v);
   };
-  out->initial_samples = integer("initial_samples", 0, 100000, out->initial_samples);
-  out->batch = integer("batch", 1, 1000, out->batch);
-  out->max_iterations = integer("max_iterations", 0, 100000, out->max_iterations);
-  out->max_evaluations = integer("max_evaluations", 0, 100000000, out->max_evaluations);
-  out->min_iterations = integer("min_iterations", 1, 100000, out->min_iterations);
+  // initial_samples stays 0 (= 10 d) when absent; written, it is a size.
+  if (ego.get("initial_samples") != nullptr) {
+    out->initial_samples = integer("initial_samples", 1, EgoLimits::kMaxInitialSamples, 0);
+  }
+  out->batch = integer("batch", 1, EgoLimits::kMaxBatch, out->batch);
+  out->max_iterations =
+      integer("max_iterations", 1, EgoLimits::kMaxIterations, out->max_iterations);
+  out->max_evaluations =
+      integer("max_evaluations", 0, EgoLimits::kMaxEvaluations, out->max_evaluations);
+  out->min_iterations =
+      integer("min_iterations", 1, EgoLimits::kMaxIterations, out->min_iterations);
   out->wall_time_s = reader.Number(ego, p, "wall_time_s", false, out->wall_time_s);
   out->ei_tolerance = reader.Number(ego, p, "ei_tolerance", false, out->ei_tolerance);
   out->min_distance = reader.Number(ego, p, "min_distance", false, out->min_distance);
   out->weight = reader.Number(ego, p, "weight", false, out->weight);
-  if (out->wall_time_s < 0) reader.Fail(ego.get("wall_time_s"), p + "wall_time_s", "must be >= 0");
-  if (out->ei_tolerance < 0)
-    reader.Fail(ego.get("ei_tolerance"), p + "ei_tolerance", "must be >= 0");
+  if (!(out->wall_time_s >= 0 && out->wall_time_s <= EgoLimits::kMaxWallTimeSeconds)) {
+    reader.Fail(ego.get("wall_time_s"), p + "wall_time_s",
+                fmt::format("{} is not in [0, {}] seconds", out->wall_time_s,
+                            EgoLimits::kMaxWallTimeSeconds));
+  }
+  if (!(out->ei_tolerance >= 0 && out->ei_tolerance <= 1)) {
+    reader.Fail(
+        ego.get("ei_tolerance"), p + "ei_tolerance",
+        fmt::format("{} is not in [0, 1] (a fraction of the response range)", out->ei_tolerance));
+  }
   if (!(out->min_distance >= 0 && out->min_distance < 1)) {
     reader.Fail(ego.get("min_distance"), p + "min_distance", "must be in [0, 1) (unit cube)");
   }
@@ -302,7 +315,9 @@ void ReadEgo(const SpecReader& reader, const toml::table& ego, EgoSpec* out) {
       reader.Fail(ego.get("reference_point"), p + "reference_point", "must be a list");
     for (const auto& item : *array) {
       if (!item.is_number()) reader.Fail(&item, p + "reference_point", "must be numbers");
-      out->reference_point.push_back(item.value<double>().value());
+      const double value = item.value<double>().value();
+      if (!std::isfinite(value)) reader.Fail(&item, p + "reference_point", "must be finite");
+      out->reference_point.push_back(value);
     }
   }
 }
@@ -395,11 +410,15 @@ StudySpec ParseStudySpec(std::string_view text, const std::string& source,
 
   if (spec.kind == ProblemKind::kBenchmark) {
     spec.function = reader.String(*problem, "problem.", "function", true);
-    const std::int64_t dimension = reader.Integer(*problem, "problem.", "dimension", false, 0);
-    if (dimension < 0 || dimension > 1000) {
-      reader.Fail(problem->get("dimension"), "problem.dimension", "must be between 1 and 1000");
+    // Absent, the function's default (spec.dimension = 0); written, 0 is not a dimension.
+    if (problem->get("dimension") != nullptr) {
+      const std::int64_t dimension = reader.Integer(*problem, "problem.", "dimension", true);
+      if (dimension < 1 || dimension > 1000) {
+        reader.Fail(problem->get("dimension"), "problem.dimension",
+                    fmt::format("{} is not between 1 and 1000", dimension));
+      }
+      spec.dimension = static_cast<int>(dimension);
     }
-    spec.dimension = static_cast<int>(dimension);
   }
   if (spec.kind == ProblemKind::kCommand) {
     spec.command.argv = reader.Strings(*problem, "problem.", "argv");
@@ -408,8 +427,10 @@ StudySpec ParseStudySpec(std::string_view text, const std::string& source,
                   "is required: the program and its arguments, e.g. [\"python3\", \"model.py\"]");
     }
     spec.command.timeout_s = reader.Number(*problem, "problem.", "timeout_s", false, 3600.0);
-    if (!(spec.command.timeout_s > 0.0)) {
-      reader.Fail(problem->get("timeout_s"), "problem.timeout_s", "must be > 0 seconds");
+    if (!(spec.command.timeout_s > 0.0 && spec.command.timeout_s <= kMaxCommandTimeoutSeconds)) {
+      reader.Fail(problem->get("timeout_s"), "problem.timeout_s",
+                  fmt::format("{} is not in (0, {}] seconds", spec.command.timeout_s,
+                              kMaxCommandTimeoutSeconds));
     }
     spec.command.version = reader.String(*problem, "problem.", "version", false);
     std::string directory = reader.String(*problem, "problem.", "working_directory", false, ".");
@@ -467,8 +488,9 @@ StudySpec ParseStudySpec(std::string_view text, const std::string& source,
       }
       *lower = (*array)[0].value<double>().value();
       *upper = (*array)[1].value<double>().value();
-      if (!(*lower > 0.0 && *lower < *upper)) {
-        reader.Fail(node, field, fmt::format("[{}, {}] needs 0 < lower < upper", *lower, *upper));
+      if (!(*lower > 0.0 && *lower < *upper && std::isfinite(*upper))) {
+        reader.Fail(node, field,
+                    fmt::format("[{}, {}] needs 0 < lower < upper, both finite", *lower, *upper));
       }
     };
     FrequencyBounds& b = spec.structural_constraints.bounds;
@@ -532,7 +554,9 @@ StudySpec ParseStudySpec(std::string_view text, const std::string& source,
       std::vector<double> values;
       for (const auto& item : *array) {
         if (!item.is_number()) reader.Fail(&item, field, "must be an array of numbers");
-        values.push_back(item.value<double>().value());
+        const double value = item.value<double>().value();
+        if (!std::isfinite(value)) reader.Fail(&item, field, "must be finite");
+        values.push_back(value);
       }
       spec.designs[std::string(key.str())] = values;
     }
