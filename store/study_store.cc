@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -46,33 +47,51 @@ std::vector<std::string> StudyRecord::Constraints() const {
   return out;
 }
 
+// Names become view columns (variables, outputs) and view names (studies), which SQLite compares
+// without regard to case: two names that fold to one are refused, naming both.
 static void ValidateDefinition(Connection& connection, const StudyDefinition& d) {
-  const auto& reserved = ReservedColumnNames();
-  std::set<std::string> names;
-  for (const auto& v : d.space.variables()) {
-    if (reserved.count(v.name)) {
-      throw SpecError(fmt::format("design variable '{}' uses a reserved column name", v.name));
+  std::map<std::string, std::string> reserved;  // folded -> as spelled
+  for (const auto& name : ReservedColumnNames()) reserved.emplace(FoldCase(name), name);
+  std::map<std::string, std::string> columns;  // folded -> "design variable 'X'" / "output 'Y'"
+  auto add_column = [&](const char* what, const std::string& name) {
+    const std::string folded = FoldCase(name);
+    const std::string label = fmt::format("{} '{}'", what, name);
+    if (const auto r = reserved.find(folded); r != reserved.end()) {
+      throw SpecError(
+          fmt::format("{} uses the reserved column name '{}' (SQLite ignores case in column names)",
+                      label, r->second));
     }
-    names.insert(v.name);
-  }
-  for (const auto& o : d.outputs) {
-    if (reserved.count(o.spec.name)) {
-      throw SpecError(fmt::format("output '{}' uses a reserved column name", o.spec.name));
+    const auto [it, inserted] = columns.emplace(folded, label);
+    if (!inserted) {
+      throw SpecError(
+          fmt::format("{} and {} would be the same column (SQLite ignores case in column names)",
+                      it->second, label));
     }
-    if (!names.insert(o.spec.name).second) {
-      throw SpecError(fmt::format("output '{}' has the name of a design variable", o.spec.name));
-    }
-  }
+  };
+  for (const auto& v : d.space.variables()) add_column("design variable", v.name);
+  for (const auto& o : d.outputs) add_column("output", o.spec.name);
   if (d.conditions.empty()) throw SpecError("a study needs at least one condition");
   Statement existing = connection.Prepare("SELECT name FROM study");
   while (existing.Step()) {
     const std::string other = existing.Text(0);
     if (other == d.name) throw InputError(fmt::format("study '{}' already exists", d.name));
-    if (StudySlug(other) == StudySlug(d.name)) {
-      throw InputError(
-          fmt::format("study name '{}' would share the views of study '{}'", d.name, other));
+    if (FoldCase(StudySlug(other)) == FoldCase(StudySlug(d.name))) {
+      throw InputError(fmt::format(
+          "study name '{}' would share the views of study '{}' (view names ignore case, and "
+          "'.' and '-' become '_')",
+          d.name, other));
     }
   }
+  StudyViewShape shape;
+  shape.name = d.name;
+  for (const auto& v : d.space.variables()) shape.variables.push_back(v.name);
+  for (const auto& o : d.outputs) {
+    shape.outputs.push_back(o.spec.name);
+    shape.objectives += o.role == "objective";
+    shape.constraints += o.role == "constraint";
+  }
+  shape.conditions = d.conditions.size();
+  CheckViewCapacity(connection, shape);
 }
 
 std::int64_t CreateStudy(Connection& connection, const StudyDefinition& d) {

@@ -2,7 +2,9 @@
 #include "store/views.h"
 
 #include <fmt/format.h>
+#include <sqlite3.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "engine/core/errors.h"
@@ -202,24 +204,25 @@ void DropGeneratedViews(Connection& connection, bool only_global) {
 }
 
 // The global unions: every study's rows, columns padded to the union of all studies' columns.
+// Names that differ only in case are one column (as SQLite sees them), spelled as first seen.
 void CreateGlobalViews(Connection& connection, const std::vector<StudyColumns>& studies) {
   std::vector<std::string> all_columns;
   std::set<std::string> seen;
   for (const auto& study : studies) {
     for (const auto& name : StudyColumnNames(study)) {
-      if (seen.insert(name).second) all_columns.push_back(name);
+      if (seen.insert(FoldCase(name)).second) all_columns.push_back(name);
     }
   }
   auto union_sql = [&](const char* prefix, const std::vector<std::string>& leading) {
     std::vector<std::string> arms;
     for (const auto& study : studies) {
-      std::vector<std::string> names = StudyColumnNames(study);
-      std::set<std::string> have(names.begin(), names.end());
+      std::set<std::string> have;
+      for (const auto& name : StudyColumnNames(study)) have.insert(FoldCase(name));
       std::string arm = fmt::format("SELECT {} AS study", QuoteLiteral(study.name));
       for (const auto& lead : leading) arm += ", " + lead;
       for (const auto& column : all_columns) {
-        arm += have.count(column) ? fmt::format(", {}", QuoteIdentifier(column))
-                                  : fmt::format(", NULL AS {}", QuoteIdentifier(column));
+        arm += have.count(FoldCase(column)) ? fmt::format(", {}", QuoteIdentifier(column))
+                                            : fmt::format(", NULL AS {}", QuoteIdentifier(column));
       }
       arm += fmt::format(" FROM {}", QuoteIdentifier(std::string(prefix) + StudySlug(study.name)));
       arms.push_back(arm);
@@ -249,6 +252,77 @@ const std::set<std::string>& ReservedColumnNames() {
     return names;
   }();
   return kNames;
+}
+
+std::string FoldCase(const std::string& identifier) {
+  std::string folded = identifier;
+  for (char& c : folded) {
+    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+  }
+  return folded;
+}
+
+void CheckViewCapacity(Connection& connection, const StudyViewShape& study) {
+  const int max_columns = sqlite3_limit(connection.raw(), SQLITE_LIMIT_COLUMN, -1);
+  const int max_depth = sqlite3_limit(connection.raw(), SQLITE_LIMIT_EXPR_DEPTH, -1);
+  const int max_arms = sqlite3_limit(connection.raw(), SQLITE_LIMIT_COMPOUND_SELECT, -1);
+  const long long allowed = max_columns - kViewColumnMargin;
+  const long long fixed = static_cast<long long>(FixedColumnNames().size());
+  const long long own = static_cast<long long>(study.variables.size() + study.outputs.size());
+  // v_best_<study>: objective, value, then every column of v_evaluations_<study>.
+  if (2 + fixed + own > allowed) {
+    throw SpecError(fmt::format(
+        "study '{}' has {} design variables and {} outputs: its views would have {} columns, "
+        "more than the {} rotorstudy allows (SQLite holds {}); at most {} variables and outputs",
+        study.name, study.variables.size(), study.outputs.size(), 2 + fixed + own, allowed,
+        max_columns, allowed - 2 - fixed));
+  }
+  // The global v_best: study, objective, value, then the union of every study's columns.
+  std::set<std::string> names;
+  for (const auto& n : FixedColumnNames()) names.insert(FoldCase(n));
+  for (const auto& n : study.variables) names.insert(FoldCase(n));
+  for (const auto& n : study.outputs) names.insert(FoldCase(n));
+  const long long with_new = static_cast<long long>(names.size());
+  long long studies = 0;
+  {
+    Statement s = connection.Prepare(
+        "SELECT name FROM design_variable UNION ALL SELECT name FROM study_output");
+    while (s.Step()) names.insert(FoldCase(s.Text(0)));
+    Statement count = connection.Prepare("SELECT count(*) FROM study");
+    count.Step();
+    studies = count.Int(0);
+  }
+  const long long global = 3 + static_cast<long long>(names.size());
+  if (global > allowed) {
+    throw SpecError(fmt::format(
+        "study '{}' would widen the global views v_evaluations and v_best of this database to {} "
+        "columns ({} names of its own, {} of the other studies), more than the {} rotorstudy "
+        "allows (SQLite holds {}); create it in a database of its own",
+        study.name, global, with_new - fixed, static_cast<long long>(names.size()) - with_new,
+        allowed, max_columns));
+  }
+  // FeasibleExpression chains one comparison per constraint, two expression levels each (at
+  // SQLite's default depth of 1000, v_best fails from 488 constraints on).
+  const long long max_constraints = (max_depth - kViewColumnMargin) / 2;
+  if (static_cast<long long>(study.constraints) > max_constraints) {
+    throw SpecError(fmt::format(
+        "study '{}' has {} constraints; its feasibility test would be deeper than SQLite's "
+        "expression depth of {} (at most {} constraints)",
+        study.name, study.constraints, max_depth, max_constraints));
+  }
+  const std::size_t best_arms = std::max<std::size_t>(1, study.objectives * study.conditions);
+  if (best_arms > static_cast<std::size_t>(max_arms)) {
+    throw SpecError(fmt::format(
+        "study '{}' has {} objectives at {} conditions: v_best would unite {} queries, more than "
+        "SQLite's {}",
+        study.name, study.objectives, study.conditions, best_arms, max_arms));
+  }
+  if (studies + 1 > max_arms) {
+    throw SpecError(
+        fmt::format("this database holds {} studies, the most its global views can unite (SQLite's "
+                    "compound-select limit); create study '{}' in a database of its own",
+                    studies, study.name));
+  }
 }
 
 std::string StudySlug(const std::string& study_name) {

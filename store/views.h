@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "store/sqlite.h"
 
@@ -14,6 +15,30 @@ namespace rotorstudy::store {
 
 // Column names every evaluation view has; design variables and outputs may not use them.
 const std::set<std::string>& ReservedColumnNames();
+
+// SQLite compares identifiers (view and column names) without regard to ASCII case; so do these.
+std::string FoldCase(const std::string& identifier);
+
+// What a new study's views will hold, for CheckViewCapacity.
+struct StudyViewShape {
+  std::string name;
+  std::vector<std::string> variables;
+  std::vector<std::string> outputs;
+  std::size_t objectives = 0;
+  std::size_t constraints = 0;
+  std::size_t conditions = 0;
+};
+
+// Refuses (SpecError, naming the count and the limit) a new study whose views SQLite could not
+// hold next to the studies already in the file: the widest view (v_best, and the global unions
+// over every study's columns) must stay kViewColumnMargin columns below SQLITE_LIMIT_COLUMN
+// (2000 by default), its feasibility test (two levels per constraint) kViewColumnMargin levels
+// within SQLite's expression depth (1000 by default: 450 constraints), and its UNION ALL
+// arms (v_best: objectives × conditions; the global views: one per study) within
+// SQLITE_LIMIT_COMPOUND_SELECT. Otherwise the views would be created but every query of them,
+// and of the global views of every other study, would fail.
+inline constexpr int kViewColumnMargin = 100;
+void CheckViewCapacity(Connection& connection, const StudyViewShape& study);
 
 // The view-name suffix of a study name.
 std::string StudySlug(const std::string& study_name);

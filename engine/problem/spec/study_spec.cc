@@ -114,7 +114,32 @@ class SpecReader {
   std::string source_;
 };
 
-std::vector<DesignVariable> ReadVariables(const SpecReader& reader, const toml::table& root) {
+// Variable and output names become columns of the study's views, and SQLite ignores (ASCII) case
+// in column names: names are unique after folding case. Maps folded name -> (field, name).
+using FoldedNames = std::map<std::string, std::pair<std::string, std::string>>;
+
+std::string FoldCase(std::string name) {
+  for (char& c : name) {
+    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+  }
+  return name;
+}
+
+void ClaimName(const SpecReader& reader, const toml::node* node, const std::string& field,
+               const std::string& name, FoldedNames& names) {
+  const auto [it, inserted] = names.emplace(FoldCase(name), std::make_pair(field, name));
+  if (inserted) return;
+  const auto& [other_field, other_name] = it->second;
+  if (other_name == name) {
+    reader.Fail(node, field, fmt::format("'{}' is declared twice (also {})", name, other_field));
+  }
+  reader.Fail(node, field,
+              fmt::format("'{}' and '{}' ({}) differ only in case; SQLite column names ignore case",
+                          name, other_name, other_field));
+}
+
+std::vector<DesignVariable> ReadVariables(const SpecReader& reader, const toml::table& root,
+                                          FoldedNames& names) {
   std::vector<DesignVariable> variables;
   const toml::node* node = root.get("design_variables");
   if (node == nullptr) return variables;
@@ -122,7 +147,6 @@ std::vector<DesignVariable> ReadVariables(const SpecReader& reader, const toml::
   if (array == nullptr) {
     reader.Fail(node, "design_variables", "must be an array of tables ([[design_variables]])");
   }
-  std::set<std::string> names;
   for (std::size_t i = 0; i < array->size(); ++i) {
     const toml::node& item = (*array)[i];
     const std::string prefix = fmt::format("design_variables[{}].", i);
@@ -141,10 +165,7 @@ std::vector<DesignVariable> ReadVariables(const SpecReader& reader, const toml::
                               "a digit)",
                               v.name));
     }
-    if (!names.insert(v.name).second) {
-      reader.Fail(table->get("name"), prefix + "name",
-                  fmt::format("'{}' is declared twice", v.name));
-    }
+    ClaimName(reader, table->get("name"), prefix + "name", v.name, names);
     if (!(v.lower < v.upper)) {
       reader.Fail(table->get("upper"), prefix + "upper",
                   fmt::format("upper = {} {} is not above lower = {} {}", v.upper, v.units, v.lower,
@@ -155,13 +176,13 @@ std::vector<DesignVariable> ReadVariables(const SpecReader& reader, const toml::
   return variables;
 }
 
-std::vector<OutputSpec> ReadOutputs(const SpecReader& reader, const toml::table& root) {
+std::vector<OutputSpec> ReadOutputs(const SpecReader& reader, const toml::table& root,
+                                    FoldedNames& names) {
   std::vector<OutputSpec> outputs;
   const toml::node* node = root.get("outputs");
   if (node == nullptr) return outputs;
   const toml::array* array = node->as_array();
   if (array == nullptr) reader.Fail(node, "outputs", "must be an array of tables ([[outputs]])");
-  std::set<std::string> names;
   for (std::size_t i = 0; i < array->size(); ++i) {
     const toml::node& item = (*array)[i];
     const std::string prefix = fmt::format("outputs[{}].", i);
@@ -176,10 +197,7 @@ std::vector<OutputSpec> ReadOutputs(const SpecReader& reader, const toml::table&
       reader.Fail(table->get("name"), prefix + "name",
                   fmt::format("'{}' is not a valid name (letters, digits, '_')", o.name));
     }
-    if (!names.insert(o.name).second) {
-      reader.Fail(table->get("name"), prefix + "name",
-                  fmt::format("'{}' is declared twice", o.name));
-    }
+    ClaimName(reader, table->get("name"), prefix + "name", o.name, names);
     outputs.push_back(o);
   }
   return outputs;
@@ -507,8 +525,9 @@ StudySpec ParseStudySpec(std::string_view text, const std::string& source,
     if (!spec.structural_constraints.IsValid(&why)) reader.Fail(constraints, "constraints", why);
   }
 
-  spec.variables = ReadVariables(reader, root);
-  spec.outputs = ReadOutputs(reader, root);
+  FoldedNames column_names;  // variables and outputs share the views' columns
+  spec.variables = ReadVariables(reader, root, column_names);
+  spec.outputs = ReadOutputs(reader, root, column_names);
   if (spec.kind == ProblemKind::kCommand) {
     if (spec.variables.empty()) {
       reader.Fail(nullptr, "design_variables", "a command study declares its [[design_variables]]");
