@@ -19,6 +19,7 @@
 #include "cli/ego_driver_lease.h"
 #include "cli/ego_history.h"
 #include "cli/ego_settings.h"
+#include "cli/option_range.h"
 #include "cli/study_support.h"
 #include "cli/table_output.h"
 #include "cli/worker.h"
@@ -539,7 +540,7 @@ int RunEgo(GlobalOptions& options, const EgoArgs& args) {
 }
 
 void Status(const GlobalOptions& options, const std::string& name, bool json) {
-  store::Connection db = OpenStore(options);
+  store::Connection db = OpenStore(options, StoreAccess::kRead);
   const store::StudyRecord study = store::LoadStudy(db, name);
   const auto runs = store::ListEgoRuns(db, study.id);
   if (runs.empty()) throw NotFoundError(fmt::format("study '{}' has no EGO run", study.name));
@@ -599,8 +600,7 @@ void SetupEgo(CLI::App& command, GlobalOptions& options) {
                       "evaluations at most, initial sample included");
       sub->add_option("--initial", args->overrides.initial_samples,
                       "initial designs: the study is topped up to N by an augmenting OLH "
-                      "(default: the spec's initial_samples, else 10 d; 0: use what it holds)")
-          ->check(CLI::Range(0, 100000));
+                      "(default: the spec's initial_samples, else 10 d; 0: use what it holds)");
       sub->add_option("--variant", args->overrides.variant, "weif | ei | ga-updating");
       sub->add_option("--w-schedule", args->overrides.w_schedule,
                       "WEIF weights, each until an iteration fails to improve")
@@ -608,6 +608,18 @@ void SetupEgo(CLI::App& command, GlobalOptions& options) {
       sub->add_option("--weight", args->overrides.weight,
                       "weighted-sum W of the first objective (multi_objective = weighted-sum)");
       sub->add_option("--wall-time", args->overrides.wall_time_s, "stop after this many seconds");
+    }
+    // The flags' ranges: the spec's [ego] ranges (problem::EgoLimits), checked while parsing.
+    using problem::EgoLimits;
+    SetRanges(*sub, {{"--jobs", IntegerIn(0, kMaxJobs)}});
+    if (!resume) {
+      SetRanges(*sub, {{"--batch", IntegerIn(1, EgoLimits::kMaxBatch)},
+                       {"--max-iterations", IntegerIn(1, EgoLimits::kMaxIterations)},
+                       {"--max-evaluations", IntegerIn(0, EgoLimits::kMaxEvaluations)},
+                       {"--initial", IntegerIn(0, EgoLimits::kMaxInitialSamples, "points")},
+                       {"--w-schedule", RealIn({0.0, 1.0})},
+                       {"--weight", RealIn({0.0, 1.0})},
+                       {"--wall-time", RealIn({0.0, EgoLimits::kMaxWallTimeSeconds}, "seconds")}});
     }
     sub->callback([&options, args] { options.exit_code = RunEgo(options, *args); });
   }

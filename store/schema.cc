@@ -107,8 +107,9 @@ void EnsureCurrentSchema(Connection& connection) {
   }
   if (version == 0 && !HasForeignTables(connection)) {
     if (connection.read_only()) {
-      throw NotFoundError(
-          fmt::format("'{}' is not a rotorstudy database (empty)", connection.path()));
+      throw NotFoundError(fmt::format(
+          "'{}' is empty, not a rotorstudy database; `rotorstudy study create` makes one",
+          connection.path()));
     }
     // Created here, or by a concurrent process while this one waited for the lock: either way
     // the file now holds a complete schema of some version, checked as any other.

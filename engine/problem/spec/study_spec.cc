@@ -114,7 +114,32 @@ class SpecReader {
   std::string source_;
 };
 
-std::vector<DesignVariable> ReadVariables(const SpecReader& reader, const toml::table& root) {
+// Variable and output names become columns of the study's views, and SQLite ignores (ASCII) case
+// in column names: names are unique after folding case. Maps folded name -> (field, name).
+using FoldedNames = std::map<std::string, std::pair<std::string, std::string>>;
+
+std::string FoldCase(std::string name) {
+  for (char& c : name) {
+    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+  }
+  return name;
+}
+
+void ClaimName(const SpecReader& reader, const toml::node* node, const std::string& field,
+               const std::string& name, FoldedNames& names) {
+  const auto [it, inserted] = names.emplace(FoldCase(name), std::make_pair(field, name));
+  if (inserted) return;
+  const auto& [other_field, other_name] = it->second;
+  if (other_name == name) {
+    reader.Fail(node, field, fmt::format("'{}' is declared twice (also {})", name, other_field));
+  }
+  reader.Fail(node, field,
+              fmt::format("'{}' and '{}' ({}) differ only in case; SQLite column names ignore case",
+                          name, other_name, other_field));
+}
+
+std::vector<DesignVariable> ReadVariables(const SpecReader& reader, const toml::table& root,
+                                          FoldedNames& names) {
   std::vector<DesignVariable> variables;
   const toml::node* node = root.get("design_variables");
   if (node == nullptr) return variables;
@@ -122,7 +147,6 @@ std::vector<DesignVariable> ReadVariables(const SpecReader& reader, const toml::
   if (array == nullptr) {
     reader.Fail(node, "design_variables", "must be an array of tables ([[design_variables]])");
   }
-  std::set<std::string> names;
   for (std::size_t i = 0; i < array->size(); ++i) {
     const toml::node& item = (*array)[i];
     const std::string prefix = fmt::format("design_variables[{}].", i);
@@ -141,10 +165,7 @@ std::vector<DesignVariable> ReadVariables(const SpecReader& reader, const toml::
                               "a digit)",
                               v.name));
     }
-    if (!names.insert(v.name).second) {
-      reader.Fail(table->get("name"), prefix + "name",
-                  fmt::format("'{}' is declared twice", v.name));
-    }
+    ClaimName(reader, table->get("name"), prefix + "name", v.name, names);
     if (!(v.lower < v.upper)) {
       reader.Fail(table->get("upper"), prefix + "upper",
                   fmt::format("upper = {} {} is not above lower = {} {}", v.upper, v.units, v.lower,
@@ -155,13 +176,13 @@ std::vector<DesignVariable> ReadVariables(const SpecReader& reader, const toml::
   return variables;
 }
 
-std::vector<OutputSpec> ReadOutputs(const SpecReader& reader, const toml::table& root) {
+std::vector<OutputSpec> ReadOutputs(const SpecReader& reader, const toml::table& root,
+                                    FoldedNames& names) {
   std::vector<OutputSpec> outputs;
   const toml::node* node = root.get("outputs");
   if (node == nullptr) return outputs;
   const toml::array* array = node->as_array();
   if (array == nullptr) reader.Fail(node, "outputs", "must be an array of tables ([[outputs]])");
-  std::set<std::string> names;
   for (std::size_t i = 0; i < array->size(); ++i) {
     const toml::node& item = (*array)[i];
     const std::string prefix = fmt::format("outputs[{}].", i);
@@ -176,10 +197,7 @@ std::vector<OutputSpec> ReadOutputs(const SpecReader& reader, const toml::table&
       reader.Fail(table->get("name"), prefix + "name",
                   fmt::format("'{}' is not a valid name (letters, digits, '_')", o.name));
     }
-    if (!names.insert(o.name).second) {
-      reader.Fail(table->get("name"), prefix + "name",
-                  fmt::format("'{}' is declared twice", o.name));
-    }
+    ClaimName(reader, table->get("name"), prefix + "name", o.name, names);
     outputs.push_back(o);
   }
   return outputs;
@@ -249,19 +267,31 @@ void ReadEgo(const SpecReader& reader, const toml::table& ego, EgoSpec* out) {
     }
     return static_cast<int>(v);
   };
-  if (ego.contains("initial_samples"))
-    out->initial_samples = integer("initial_samples", 0, 100000, 0);
-  out->batch = integer("batch", 1, 1000, out->batch);
-  out->max_iterations = integer("max_iterations", 0, 100000, out->max_iterations);
-  out->max_evaluations = integer("max_evaluations", 0, 100000000, out->max_evaluations);
-  out->min_iterations = integer("min_iterations", 1, 100000, out->min_iterations);
+  // initial_samples stays -1 (10 d) when absent; 0 is "no top-up" (EgoSpec).
+  if (ego.get("initial_samples") != nullptr) {
+    out->initial_samples = integer("initial_samples", 0, EgoLimits::kMaxInitialSamples, 0);
+  }
+  out->batch = integer("batch", 1, EgoLimits::kMaxBatch, out->batch);
+  out->max_iterations =
+      integer("max_iterations", 1, EgoLimits::kMaxIterations, out->max_iterations);
+  out->max_evaluations =
+      integer("max_evaluations", 0, EgoLimits::kMaxEvaluations, out->max_evaluations);
+  out->min_iterations =
+      integer("min_iterations", 1, EgoLimits::kMaxIterations, out->min_iterations);
   out->wall_time_s = reader.Number(ego, p, "wall_time_s", false, out->wall_time_s);
   out->ei_tolerance = reader.Number(ego, p, "ei_tolerance", false, out->ei_tolerance);
   out->min_distance = reader.Number(ego, p, "min_distance", false, out->min_distance);
   out->weight = reader.Number(ego, p, "weight", false, out->weight);
-  if (out->wall_time_s < 0) reader.Fail(ego.get("wall_time_s"), p + "wall_time_s", "must be >= 0");
-  if (out->ei_tolerance < 0)
-    reader.Fail(ego.get("ei_tolerance"), p + "ei_tolerance", "must be >= 0");
+  if (!(out->wall_time_s >= 0 && out->wall_time_s <= EgoLimits::kMaxWallTimeSeconds)) {
+    reader.Fail(ego.get("wall_time_s"), p + "wall_time_s",
+                fmt::format("{} is not in [0, {}] seconds", out->wall_time_s,
+                            EgoLimits::kMaxWallTimeSeconds));
+  }
+  if (!(out->ei_tolerance >= 0 && out->ei_tolerance <= 1)) {
+    reader.Fail(
+        ego.get("ei_tolerance"), p + "ei_tolerance",
+        fmt::format("{} is not in [0, 1] (a fraction of the response range)", out->ei_tolerance));
+  }
   if (!(out->min_distance >= 0 && out->min_distance < 1)) {
     reader.Fail(ego.get("min_distance"), p + "min_distance", "must be in [0, 1) (unit cube)");
   }
@@ -303,7 +333,9 @@ void ReadEgo(const SpecReader& reader, const toml::table& ego, EgoSpec* out) {
       reader.Fail(ego.get("reference_point"), p + "reference_point", "must be a list");
     for (const auto& item : *array) {
       if (!item.is_number()) reader.Fail(&item, p + "reference_point", "must be numbers");
-      out->reference_point.push_back(item.value<double>().value());
+      const double value = item.value<double>().value();
+      if (!std::isfinite(value)) reader.Fail(&item, p + "reference_point", "must be finite");
+      out->reference_point.push_back(value);
     }
   }
 }
@@ -403,11 +435,15 @@ StudySpec ParseStudySpec(std::string_view text, const std::string& source,
 
   if (spec.kind == ProblemKind::kBenchmark) {
     spec.function = reader.String(*problem, "problem.", "function", true);
-    const std::int64_t dimension = reader.Integer(*problem, "problem.", "dimension", false, 0);
-    if (dimension < 0 || dimension > 1000) {
-      reader.Fail(problem->get("dimension"), "problem.dimension", "must be between 1 and 1000");
+    // Absent, the function's default (spec.dimension = 0); written, 0 is not a dimension.
+    if (problem->get("dimension") != nullptr) {
+      const std::int64_t dimension = reader.Integer(*problem, "problem.", "dimension", true);
+      if (dimension < 1 || dimension > 1000) {
+        reader.Fail(problem->get("dimension"), "problem.dimension",
+                    fmt::format("{} is not between 1 and 1000", dimension));
+      }
+      spec.dimension = static_cast<int>(dimension);
     }
-    spec.dimension = static_cast<int>(dimension);
   }
   if (spec.kind == ProblemKind::kCommand) {
     spec.command.argv = reader.Strings(*problem, "problem.", "argv");
@@ -416,8 +452,10 @@ StudySpec ParseStudySpec(std::string_view text, const std::string& source,
                   "is required: the program and its arguments, e.g. [\"python3\", \"model.py\"]");
     }
     spec.command.timeout_s = reader.Number(*problem, "problem.", "timeout_s", false, 3600.0);
-    if (!(spec.command.timeout_s > 0.0)) {
-      reader.Fail(problem->get("timeout_s"), "problem.timeout_s", "must be > 0 seconds");
+    if (!(spec.command.timeout_s > 0.0 && spec.command.timeout_s <= kMaxCommandTimeoutSeconds)) {
+      reader.Fail(problem->get("timeout_s"), "problem.timeout_s",
+                  fmt::format("{} is not in (0, {}] seconds", spec.command.timeout_s,
+                              kMaxCommandTimeoutSeconds));
     }
     spec.command.version = reader.String(*problem, "problem.", "version", false);
     std::string directory = reader.String(*problem, "problem.", "working_directory", false, ".");
@@ -492,8 +530,9 @@ StudySpec ParseStudySpec(std::string_view text, const std::string& source,
       }
       *lower = (*array)[0].value<double>().value();
       *upper = (*array)[1].value<double>().value();
-      if (!(*lower > 0.0 && *lower < *upper)) {
-        reader.Fail(node, field, fmt::format("[{}, {}] needs 0 < lower < upper", *lower, *upper));
+      if (!(*lower > 0.0 && *lower < *upper && std::isfinite(*upper))) {
+        reader.Fail(node, field,
+                    fmt::format("[{}, {}] needs 0 < lower < upper, both finite", *lower, *upper));
       }
     };
     FrequencyBounds& b = spec.structural_constraints.bounds;
@@ -510,8 +549,9 @@ StudySpec ParseStudySpec(std::string_view text, const std::string& source,
     if (!spec.structural_constraints.IsValid(&why)) reader.Fail(constraints, "constraints", why);
   }
 
-  spec.variables = ReadVariables(reader, root);
-  spec.outputs = ReadOutputs(reader, root);
+  FoldedNames column_names;  // variables and outputs share the views' columns
+  spec.variables = ReadVariables(reader, root, column_names);
+  spec.outputs = ReadOutputs(reader, root, column_names);
   if (spec.kind == ProblemKind::kCommand) {
     if (spec.variables.empty()) {
       reader.Fail(nullptr, "design_variables", "a command study declares its [[design_variables]]");
@@ -557,7 +597,9 @@ StudySpec ParseStudySpec(std::string_view text, const std::string& source,
       std::vector<double> values;
       for (const auto& item : *array) {
         if (!item.is_number()) reader.Fail(&item, field, "must be an array of numbers");
-        values.push_back(item.value<double>().value());
+        const double value = item.value<double>().value();
+        if (!std::isfinite(value)) reader.Fail(&item, field, "must be finite");
+        values.push_back(value);
       }
       spec.designs[std::string(key.str())] = values;
     }
