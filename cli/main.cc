@@ -46,6 +46,10 @@ int CheckCommandName(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   signal(SIGPIPE, SIG_IGN);
+  // Past RLIMIT_FSIZE a write then fails with EFBIG, which SQLite and the exports report as one
+  // line naming the file ("the file size limit was reached"), instead of the kernel's SIGXFSZ
+  // ending the process mid-write without a word. Programs we start get the default back.
+  signal(SIGXFSZ, SIG_IGN);
   using rotorstudy::cli::GlobalOptions;
   GlobalOptions options;
   CLI::App app{

@@ -205,9 +205,12 @@ class ProgressReporter {
 
 }  // namespace
 
-WorkerCounts RunClaimer(const WorkerOptions& options, int index) {
-  WorkerCounts counts;
-  store::Connection db = store::Connection::Open(options.db_path);
+namespace {
+
+// The claim loop proper. `held` is the claim taken and not yet written back, released or failed,
+// so that the caller can give it back when the loop ends in an exception.
+void ClaimLoop(const WorkerOptions& options, int index, store::Connection& db,
+               std::optional<store::Claim>& held, WorkerCounts& counts) {
   store::EnsureCurrentSchema(db);
   store::ClaimRequest request;
   request.study_id = StudyFilter(db, options);
@@ -228,16 +231,19 @@ WorkerCounts RunClaimer(const WorkerOptions& options, int index) {
       backoff_s = std::min(backoff_s * 2.0, options.poll_s);
       continue;
     }
+    held = claim;
     backoff_s = 0.002;
     ++claimed;
     if (claim->cached_result_id) {
       store::WriteBackCached(db, *claim);
+      held.reset();
       ++counts.cached;
       continue;
     }
     StudyEntry& study = EvaluatorFor(studies, db, claim->study_id);
     if (!study.error.empty()) {
       store::RecordAttemptError(db, *claim, study.error);
+      held.reset();
       ++counts.errors;
       continue;
     }
@@ -256,6 +262,7 @@ WorkerCounts RunClaimer(const WorkerOptions& options, int index) {
     } catch (const std::exception& e) {
       heartbeat.Stop();
       store::RecordAttemptError(db, *claim, fmt::format("evaluator error: {}", e.what()));
+      held.reset();
       ++counts.errors;
       continue;
     }
@@ -263,6 +270,7 @@ WorkerCounts RunClaimer(const WorkerOptions& options, int index) {
     heartbeat.Stop();
     if (g_stop_level.load() >= 2) {
       store::Release(db, *claim, "worker stopped by a second signal");
+      held.reset();
       ++counts.released;
       break;
     }
@@ -270,9 +278,35 @@ WorkerCounts RunClaimer(const WorkerOptions& options, int index) {
     provenance.evaluator_identity = study.record.evaluator_identity;
     provenance.fidelity = study.record.fidelity;
     provenance.wall_time_s = result.wall_time_s;
-    if (store::WriteBack(db, *claim, result, provenance) == store::WriteBackStatus::kApplied) {
+    const store::WriteBackStatus status = store::WriteBack(db, *claim, result, provenance);
+    held.reset();
+    if (status == store::WriteBackStatus::kApplied) {
       ++(result.ok() ? counts.done : counts.failed);
     }
+  }
+}
+
+}  // namespace
+
+WorkerCounts RunClaimer(const WorkerOptions& options, int index) {
+  WorkerCounts counts;
+  store::Connection db = store::Connection::Open(options.db_path);
+  std::optional<store::Claim> held;
+  try {
+    ClaimLoop(options, index, db, held, counts);
+  } catch (const store::StorageFullError& e) {
+    // A full disk or the file size limit: the failed transaction was rolled back, so the
+    // evaluation is as it was before that statement. Give a held claim back (a small write that
+    // may still fit); if that fails too, its lease expires and any worker or command requeues it.
+    std::string fate = "no evaluation was left claimed";
+    if (held) {
+      fate = store::ReleaseAfterStorageFull(db, *held,
+                                            "worker stopped: the database could not be written")
+                 ? fmt::format("evaluation {} went back to the queue", held->evaluation_id)
+                 : fmt::format("evaluation {} goes back to the queue when its lease expires",
+                               held->evaluation_id);
+    }
+    throw store::StorageFullError(fmt::format("{}; {}", e.what(), fate));
   }
   return counts;
 }

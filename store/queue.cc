@@ -307,6 +307,27 @@ void Release(Connection& connection, const Claim& claim, const std::string& reas
   });
 }
 
+bool ReleaseAfterStorageFull(Connection& connection, const Claim& claim,
+                             const std::string& reason) {
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    try {
+      Release(connection, claim, reason);
+      return true;
+    } catch (const StorageFullError&) {
+      if (attempt == 0) {
+        try {
+          connection.Exec("PRAGMA wal_checkpoint(PASSIVE)");
+        } catch (const StoreError&) {
+          // Then the second try fails as the first did.
+        }
+      }
+    } catch (const StoreError&) {
+      return false;
+    }
+  }
+  return false;
+}
+
 void RecordAttemptError(Connection& connection, const Claim& claim, const std::string& reason) {
   WithRetry([&] {
     Transaction tx(connection);

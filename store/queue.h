@@ -68,6 +68,12 @@ WriteBackStatus WriteBackCached(Connection& connection, const Claim& claim);
 // Gives the evaluation back to the queue without counting the attempt (worker shutting down).
 void Release(Connection& connection, const Claim& claim, const std::string& reason);
 
+// Release() for a worker whose write just failed with StorageFullError: tries it, and once more
+// after a passive checkpoint (which, when every frame gets copied, lets the next write reuse the
+// start of the -wal file rather than grow it). False when the claim could not be given back; its
+// lease then expires and the next claim or command requeues it.
+bool ReleaseAfterStorageFull(Connection& connection, const Claim& claim, const std::string& reason);
+
 // The attempt ended in an unexpected error (not an outcome): requeue, or fail at the cap.
 void RecordAttemptError(Connection& connection, const Claim& claim, const std::string& reason);
 

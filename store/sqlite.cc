@@ -6,8 +6,10 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <thread>
 
 #include "engine/core/errors.h"
@@ -24,6 +26,23 @@ std::uint64_t ProcessSeed() {
 }
 
 }  // namespace
+
+std::string StorageFullCause(int rc, int system_errno) {
+  const int primary = rc & 0xff;
+  // The unix VFS turns ENOSPC into SQLITE_FULL (and records no errno for it).
+  if (primary == SQLITE_FULL) system_errno = ENOSPC;
+  if (primary != SQLITE_FULL && primary != SQLITE_IOERR) return "";
+  switch (system_errno) {
+    case EFBIG:
+      return fmt::format("the file size limit was reached ({})", std::strerror(EFBIG));
+    case ENOSPC:
+      return fmt::format("the file system is full ({})", std::strerror(ENOSPC));
+    case EDQUOT:
+      return fmt::format("the disk quota is exhausted ({})", std::strerror(EDQUOT));
+    default:
+      return "";
+  }
+}
 
 // Busy handler: short, jittered, growing sleeps (50 µs … 20 ms) until the timeout, so that many
 // workers contending for one file neither spin nor wait in SQLite's coarse default steps.
@@ -96,8 +115,11 @@ bool Statement::Step() {
   const int rc = sqlite3_step(stmt_);
   if (rc == SQLITE_ROW) return true;
   if (rc == SQLITE_DONE) return false;
+  const int step_errno = errno;  // the failing system call's, for Check (see ThrowIfStorageFull)
   const int reset_rc = sqlite3_reset(stmt_);
-  connection_->Check(reset_rc != SQLITE_OK ? reset_rc : rc, Sql());
+  const std::string sql = Sql();
+  errno = step_errno;
+  connection_->Check(reset_rc != SQLITE_OK ? reset_rc : rc, sql);
   return false;
 }
 
@@ -187,8 +209,21 @@ Connection Connection::Open(const std::string& path, const ConnectionOptions& op
 
 void Connection::Check(int rc, std::string_view what) const {
   if (rc == SQLITE_OK || rc == SQLITE_ROW || rc == SQLITE_DONE) return;
+  ThrowIfStorageFull(rc, errno);
   throw StoreError(fmt::format("sqlite error {} ({}): {} [{}]", rc, sqlite3_errstr(rc),
                                sqlite3_errmsg(db_), what));
+}
+
+// SQLite 3.40 does not record the errno of a failed WAL write (sqlite3_system_errno stays 0 after
+// an SQLITE_IOERR_WRITE from EFBIG), so the callers pass errno as it was right after the failing
+// sqlite3_* call; the unix VFS leaves it there.
+void Connection::ThrowIfStorageFull(int rc, int call_errno) const {
+  const int recorded = sqlite3_system_errno(db_);
+  const std::string cause = StorageFullCause(rc, recorded != 0 ? recorded : call_errno);
+  if (cause.empty()) return;
+  const char* file = sqlite3_db_filename(db_, "main");
+  throw StorageFullError(fmt::format("cannot write database '{}': {}",
+                                     file != nullptr && *file != '\0' ? file : path_, cause));
 }
 
 void Connection::Exec(std::string_view sql) {
@@ -197,8 +232,10 @@ void Connection::Exec(std::string_view sql) {
   char* error = nullptr;
   const int rc = sqlite3_exec(db_, text.c_str(), nullptr, nullptr, &error);
   if (rc != SQLITE_OK) {
+    const int exec_errno = errno;
     std::string message = error ? error : sqlite3_errstr(rc);
     sqlite3_free(error);
+    ThrowIfStorageFull(sqlite3_extended_errcode(db_), exec_errno);
     throw StoreError(fmt::format("sqlite error {} ({}): {} [{}]", rc, sqlite3_errstr(rc), message,
                                  text.substr(0, 200)));
   }

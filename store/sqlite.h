@@ -11,12 +11,29 @@
 #include <string_view>
 #include <unordered_map>
 
+#include "engine/core/errors.h"
+
 struct sqlite3;
 struct sqlite3_stmt;
 
 namespace rotorstudy::store {
 
 class Connection;
+
+// A write failed because the file system is full, the file size limit (RLIMIT_FSIZE; SIGXFSZ is
+// ignored so the write fails with EFBIG) was reached or a disk quota ran out. The message names
+// the file and the cause on one line; the transaction that hit it was rolled back.
+class StorageFullError : public StoreError {
+ public:
+  using StoreError::StoreError;
+};
+
+// The cause, in words, when an SQLite result code (extended codes) and the errno of the failing
+// system call mean "the file system would not take the write": SQLITE_FULL (the unix VFS reports
+// ENOSPC that way), or any SQLITE_IOERR_* with ENOSPC, EFBIG or EDQUOT (a WAL append, -shm growth
+// or checkpoint past RLIMIT_FSIZE is SQLITE_IOERR_WRITE / _SHMSIZE / _TRUNCATE with EFBIG).
+// Empty otherwise.
+std::string StorageFullCause(int rc, int system_errno);
 
 // A prepared statement. Bind parameters are 1-based; column indices 0-based.
 class Statement {
@@ -97,13 +114,15 @@ class Connection {
   const std::string& path() const { return path_; }
   sqlite3* raw() const { return db_; }
 
-  // Throws StoreError with sqlite3_errmsg and the statement text when rc is an error code.
+  // Throws StoreError with sqlite3_errmsg and the statement text when rc is an error code
+  // (StorageFullError, naming the file and the cause, when the disk or a size limit is full).
   void Check(int rc, std::string_view what) const;
 
   struct BusyState;  // the jittered busy handler's per-connection state (sqlite.cc)
 
  private:
   Connection(sqlite3* db, std::string path, bool read_only);
+  void ThrowIfStorageFull(int rc, int call_errno) const;
   sqlite3* db_;
   std::unique_ptr<BusyState> busy_;
   std::string path_;

@@ -61,6 +61,7 @@ ProcessOutcome RunProcess(const std::vector<std::string>& argv, const std::strin
     // Child: own process group (so a timeout kills everything it started), pipes on 0/1/2.
     setpgid(0, 0);
     signal(SIGPIPE, SIG_DFL);
+    signal(SIGXFSZ, SIG_DFL);  // rotorstudy ignores it; the program gets the default back
     dup2(in_pipe[0], 0);
     dup2(out_pipe[1], 1);
     dup2(err_pipe[1], 2);
