@@ -1,13 +1,17 @@
 // `rotorstudy query NAME "SQL"` (read-only, with the study's views as v_evaluations and v_best)
-// and `rotorstudy export NAME --csv FILE | --json FILE` (the rows of v_evaluations).
+// and `rotorstudy export NAME --csv FILE | --json FILE` (the rows of v_evaluations, written
+// whole or not at all, never over the database's own files).
 #include <fmt/format.h>
 
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 
 #include "cli/command_table.h"
 #include "cli/table_output.h"
 #include "engine/core/errors.h"
+#include "store/database_files.h"
 #include "store/query.h"
 #include "store/queue.h"
 #include "store/schema.h"
@@ -50,14 +54,25 @@ void Export(const GlobalOptions& options, const std::string& study, const std::s
   { store::Connection db = OpenStore(options); }
   store::Connection db = store::OpenReadOnlyForQuery(options.db_path, study);
   const std::string path = csv_path.empty() ? json_path : csv_path;
-  const std::string temporary = path + ".partial";
-  std::ofstream out(temporary, std::ios::binary);
-  if (!out) throw InputError(fmt::format("cannot write '{}'", path));
+  store::RefuseDatabaseFileTarget(db, path, "export");
+  // Written to <path>.partial-<pid> and renamed into place: the file appears whole or not at
+  // all, and a failure (a full disk, the file size limit) removes the partial file.
+  store::PartialFile partial(path);
+  std::ofstream out(partial.path(), std::ios::binary | std::ios::trunc);
+  // The first failed write's errno, read right after it (ofstream keeps only a flag).
+  const auto check = [&] {
+    if (out) return;
+    const int error = errno;
+    throw InputError(fmt::format("cannot write '{}': {}", path,
+                                 error != 0 ? std::strerror(error) : "write failed"));
+  };
+  check();
   long long rows = 0;
   const bool as_csv = !csv_path.empty();
   bool first = true;
   const auto columns = store::RunQuery(db, "SELECT * FROM v_evaluations ORDER BY evaluation_id",
                                        [&](const auto& cols, const auto& row) {
+                                         errno = 0;
                                          if (as_csv) {
                                            if (first) WriteCsvHeader(out, cols);
                                            WriteCsvRow(out, row);
@@ -65,6 +80,7 @@ void Export(const GlobalOptions& options, const std::string& study, const std::s
                                            out << (first ? "[\n " : ",\n ");
                                            WriteJsonObject(out, cols, row);
                                          }
+                                         check();
                                          first = false;
                                          ++rows;
                                          if (!options.quiet && rows % 20000 == 0)
@@ -78,12 +94,13 @@ void Export(const GlobalOptions& options, const std::string& study, const std::s
     }
   }
   if (!as_csv) out << (first ? "]\n" : "\n]\n");
+  errno = 0;
+  out.flush();
+  check();
+  errno = 0;
   out.close();
-  if (!out) throw InputError(fmt::format("writing '{}' failed", path));
-  // The file appears whole or not at all.
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
-    throw InputError(fmt::format("cannot rename '{}' to '{}'", temporary, path));
-  }
+  check();
+  partial.Commit();
   std::cout << fmt::format("exported {} evaluations of study '{}' to {}\n", rows, study, path);
 }
 

@@ -1,4 +1,6 @@
-// A full disk or a file size limit ends a worker with one clear line, losing nothing.
+// Files the CLI writes next to the database: an export never lands on the database or its
+// -wal/-shm/-journal files (however the path is spelled), and a full disk or a file size limit
+// ends a worker or an export with one clear line, losing nothing and leaving no partial file.
 #include <gtest/gtest.h>
 #include <sys/mount.h>
 
@@ -31,6 +33,71 @@ class FileSafetyCli : public LimitsCli {
               0);
   }
 };
+
+TEST_F(FileSafetyCli, ExportOntoTheDatabaseOrItsCompanionFilesIsRefused) {
+  Study(8);
+  MustSucceed(Rs({"worker", "--until-idle", "--quiet"}));
+  std::filesystem::create_symlink(db_, dir_.File("link.db"));
+  std::filesystem::create_symlink(db_ + "-wal", dir_.File("link.wal"));
+  const std::string dir_name = std::filesystem::path(dir_.path()).filename().string();
+  const std::vector<std::string> targets = {
+      db_,  // the same path
+      "study.db",
+      "./study.db",
+      "../" + dir_name + "/study.db",  // relative paths (the binary runs in the scratch dir)
+      dir_.File("link.db"),            // a symlink to the database
+      db_ + "-wal",
+      db_ + "-shm",
+      "study.db-journal",
+      "./study.db-wal",
+      dir_.File("link.wal"),  // a symlink to the write-ahead log
+  };
+  for (int open_reader = 0; open_reader < 2; ++open_reader) {
+    // With a reader open the -wal and -shm files exist (compared by device and inode); without
+    // one they may not (compared by canonical path).
+    std::optional<Db> reader;
+    if (open_reader) {
+      reader.emplace(db_);
+      reader->Int("SELECT count(*) FROM evaluation");
+    }
+    for (const std::string& target : targets) {
+      for (const char* format : {"--csv", "--json"}) {
+        const RunResult r = Rs({"export", "branin", format, target});
+        EXPECT_EQ(r.exit_code, 1) << target << " " << format << ": " << r.out;
+        EXPECT_EQ(LineCount(r.err), 1) << r.err;
+        EXPECT_NE(r.err.find("refusing to write"), std::string::npos) << target << ": " << r.err;
+      }
+    }
+    reader.reset();
+    Db db(db_);
+    EXPECT_EQ(db.IntegrityCheck(), "ok");
+    EXPECT_EQ(db.Int("SELECT count(*) FROM evaluation WHERE status = 2"), 8);
+    EXPECT_TRUE(std::filesystem::is_symlink(dir_.File("link.db")));
+    EXPECT_TRUE(std::filesystem::is_symlink(dir_.File("link.wal")));
+    EXPECT_EQ(FilesContaining(".partial"), std::vector<std::string>{});
+  }
+  MustSucceed(Rs({"status", "branin"}));
+  // An ordinary file next to it is still fine.
+  MustSucceed(Rs({"export", "branin", "--csv", "study.csv"}));
+  EXPECT_EQ(LineCount(Slurp(dir_.File("study.csv"))), 9);
+}
+
+TEST_F(FileSafetyCli, AnExportPastTheFileSizeLimitFailsCleanly) {
+  Study(400);
+  MustSucceed(Rs({"worker", "--until-idle", "--quiet"}));
+  for (const char* format : {"--csv", "--json"}) {
+    const RunResult r = RsLimited({"--fsize=65536"}, {"export", "branin", format, "out.data"});
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_EQ(LineCount(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("out.data"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir_.File("out.data")));
+    EXPECT_EQ(FilesContaining(".partial"), std::vector<std::string>{});
+  }
+  ExpectNothingLost(400);
+  MustSucceed(Rs({"export", "branin", "--csv", "out.data"}));
+  EXPECT_EQ(LineCount(Slurp(dir_.File("out.data"))), 401);
+}
 
 // The limit is hit at different points of the claim / evaluate / write-back cycle depending on its
 // size (creating the -shm file, a claim, a write-back, a checkpoint); each ends the same way.
