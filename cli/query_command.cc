@@ -1,12 +1,14 @@
-// `rotorstudy query NAME "SQL"` (read-only, with the study's views as v_evaluations and v_best)
-// and `rotorstudy export NAME --csv FILE | --json FILE` (the rows of v_evaluations, written
-// whole or not at all, never over the database's own files).
+// `rotorstudy query NAME "SQL"` (read-only, with the study's views as v_evaluations and v_best,
+// rows streamed, a time limit) and `rotorstudy export NAME --csv FILE | --json FILE` (the rows of
+// v_evaluations, written whole or not at all, never over the database's own files).
 #include <fmt/format.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 #include "cli/command_table.h"
 #include "cli/table_output.h"
@@ -19,32 +21,39 @@
 namespace rotorstudy::cli {
 namespace {
 
+constexpr double kMaxTimeoutS = 86400.0;
+
 void Query(const GlobalOptions& options, const std::string& study, const std::string& sql, bool csv,
-           bool json) {
+           bool json, double timeout_s) {
+  if (!(timeout_s > 0.0 && timeout_s <= kMaxTimeoutS)) {
+    throw UsageError(fmt::format("--timeout must be more than 0 and at most {} seconds, not {}",
+                                 kMaxTimeoutS, timeout_s));
+  }
   {
     // Expired leases go back to the queue "whenever any command looks".
     store::Connection db = OpenStore(options);
   }
   store::Connection db = store::OpenReadOnlyForQuery(options.db_path, study);
-  if (csv) {
-    bool header = false;
-    const auto columns = store::RunQuery(db, sql, [&](const auto& cols, const auto& row) {
-      if (!header) {
-        WriteCsvHeader(std::cout, cols);
-        header = true;
-      }
-      WriteCsvRow(std::cout, row);
-    });
-    if (!header) WriteCsvHeader(std::cout, columns);
-    return;
+  const OutputFormat format =
+      csv ? OutputFormat::kCsv : (json ? OutputFormat::kJson : OutputFormat::kTable);
+  std::optional<RowWriter> writer;
+  store::QueryOptions query_options;
+  query_options.timeout_s = timeout_s;
+  try {
+    const auto columns = store::RunQuery(
+        db, sql,
+        [&](const auto& cols, const auto& row) {
+          if (!writer) writer.emplace(std::cout, format, cols);
+          writer->Add(row);
+        },
+        query_options);
+    if (!writer) writer.emplace(std::cout, format, columns);
+  } catch (const store::QueryTimeoutError&) {
+    std::cout.flush();
+    throw InputError(
+        fmt::format("query ran longer than --timeout {} s and was interrupted", timeout_s));
   }
-  std::unique_ptr<TablePrinter> table;
-  const auto columns = store::RunQuery(db, sql, [&](const auto& cols, const auto& row) {
-    if (!table) table = std::make_unique<TablePrinter>(cols);
-    table->Add(row);
-  });
-  if (!table) table = std::make_unique<TablePrinter>(columns);
-  table->Print(std::cout, json ? OutputFormat::kJson : OutputFormat::kTable);
+  writer->Finish();
 }
 
 void Export(const GlobalOptions& options, const std::string& study, const std::string& csv_path,
@@ -111,13 +120,19 @@ void SetupQuery(CLI::App& command, GlobalOptions& options) {
   auto sql = std::make_shared<std::string>();
   auto csv = std::make_shared<bool>(false);
   auto json = std::make_shared<bool>(false);
+  auto timeout = std::make_shared<double>(60.0);
   command.add_option("name", *study, "study whose views v_evaluations and v_best the SQL sees")
       ->required();
   command.add_option("sql", *sql, "one read-only SQL statement")->required();
   auto* csv_flag = command.add_flag("--csv", *csv, "CSV output");
   command.add_flag("--json", *json, "JSON output")->excludes(csv_flag);
-  command.callback(
-      [&options, study, sql, csv, json] { Query(options, *study, *sql, *csv, *json); });
+  command
+      .add_option("--timeout", *timeout,
+                  "interrupt the statement after this many seconds of running (0 < S <= 86400)")
+      ->capture_default_str();
+  command.callback([&options, study, sql, csv, json, timeout] {
+    Query(options, *study, *sql, *csv, *json, *timeout);
+  });
 }
 
 void SetupExport(CLI::App& command, GlobalOptions& options) {

@@ -124,57 +124,83 @@ void WriteJsonObject(std::ostream& out, const std::vector<std::string>& columns,
   out << '}';
 }
 
-void TablePrinter::Print(std::ostream& out, OutputFormat format) const {
-  if (format == OutputFormat::kCsv) {
-    WriteCsvHeader(out, columns_);
-    for (const auto& row : rows_) WriteCsvRow(out, row);
-    return;
+RowWriter::RowWriter(std::ostream& out, OutputFormat format, std::vector<std::string> columns,
+                     std::size_t width_rows)
+    : out_(out), format_(format), columns_(std::move(columns)), width_rows_(width_rows) {
+  if (format_ == OutputFormat::kCsv) WriteCsvHeader(out_, columns_);
+  if (format_ == OutputFormat::kJson) out_ << "[";
+}
+
+void RowWriter::Add(const std::vector<Cell>& row) {
+  switch (format_) {
+    case OutputFormat::kCsv:
+      WriteCsvRow(out_, row);
+      break;
+    case OutputFormat::kJson:
+      out_ << (rows_ ? ",\n " : "\n ");
+      WriteJsonObject(out_, columns_, row);
+      break;
+    case OutputFormat::kTable:
+      if (started_) {
+        TableRow(row);
+      } else {
+        held_.push_back(row);
+        if (held_.size() >= width_rows_) StartTable();
+      }
+      break;
   }
-  if (format == OutputFormat::kJson) {
-    out << "[";
-    for (std::size_t r = 0; r < rows_.size(); ++r) {
-      out << (r ? ",\n " : "\n ");
-      WriteJsonObject(out, columns_, rows_[r]);
+  ++rows_;
+}
+
+void RowWriter::Finish() {
+  if (format_ == OutputFormat::kJson) out_ << (rows_ == 0 ? "]\n" : "\n]\n");
+  if (format_ != OutputFormat::kTable) return;
+  if (!started_) StartTable();
+  if (rows_ == 0) out_ << "(no rows)\n";
+}
+
+void RowWriter::StartTable() {
+  widths_.assign(columns_.size(), 0);
+  right_.assign(columns_.size(), true);
+  for (std::size_t i = 0; i < columns_.size(); ++i) widths_[i] = columns_[i].size();
+  for (const auto& row : held_) {
+    for (std::size_t i = 0; i < row.size() && i < columns_.size(); ++i) {
+      widths_[i] = std::max(widths_[i], DisplayText(row[i]).size());
+      if (row[i].type == Cell::Type::kText) right_[i] = false;
     }
-    out << (rows_.empty() ? "]\n" : "\n]\n");
-    return;
   }
-  std::vector<std::size_t> widths(columns_.size());
-  for (std::size_t i = 0; i < columns_.size(); ++i) widths[i] = columns_[i].size();
-  std::vector<std::vector<std::string>> texts;
-  texts.reserve(rows_.size());
-  for (const auto& row : rows_) {
-    std::vector<std::string> line;
-    for (std::size_t i = 0; i < row.size(); ++i) {
-      line.push_back(DisplayText(row[i]));
-      widths[i] = std::max(widths[i], line.back().size());
-    }
-    texts.push_back(std::move(line));
-  }
-  auto is_number = [&](std::size_t column) {
-    for (const auto& row : rows_) {
-      if (row[column].type == Cell::Type::kText) return false;
-    }
-    return true;
-  };
-  std::vector<bool> right(columns_.size());
-  for (std::size_t i = 0; i < columns_.size(); ++i) right[i] = is_number(i);
-  auto line = [&](const std::vector<std::string>& cells) {
-    std::string text;
-    for (std::size_t i = 0; i < cells.size(); ++i) {
-      if (i) text += "  ";
-      text += right[i] ? fmt::format("{:>{}}", cells[i], widths[i])
-                       : fmt::format("{:<{}}", cells[i], widths[i]);
-    }
-    while (!text.empty() && text.back() == ' ') text.pop_back();
-    out << text << '\n';
-  };
-  line(columns_);
+  TableLine(columns_);
   std::vector<std::string> rule;
-  for (std::size_t w : widths) rule.push_back(std::string(w, '-'));
-  line(rule);
-  for (const auto& t : texts) line(t);
-  if (rows_.empty()) out << "(no rows)\n";
+  for (std::size_t w : widths_) rule.push_back(std::string(w, '-'));
+  TableLine(rule);
+  for (const auto& row : held_) TableRow(row);
+  held_.clear();
+  held_.shrink_to_fit();
+  started_ = true;
+}
+
+void RowWriter::TableLine(const std::vector<std::string>& cells) {
+  std::string text;
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    if (i) text += "  ";
+    text += right_[i] ? fmt::format("{:>{}}", cells[i], widths_[i])
+                      : fmt::format("{:<{}}", cells[i], widths_[i]);
+  }
+  while (!text.empty() && text.back() == ' ') text.pop_back();
+  out_ << text << '\n';
+}
+
+void RowWriter::TableRow(const std::vector<Cell>& row) {
+  std::vector<std::string> texts;
+  texts.reserve(row.size());
+  for (const auto& cell : row) texts.push_back(DisplayText(cell));
+  TableLine(texts);
+}
+
+void TablePrinter::Print(std::ostream& out, OutputFormat format) const {
+  RowWriter writer(out, format, columns_, rows_.size() + 1);
+  for (const auto& row : rows_) writer.Add(row);
+  writer.Finish();
 }
 
 }  // namespace rotorstudy::cli

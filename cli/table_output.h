@@ -12,7 +12,35 @@ namespace rotorstudy::cli {
 
 enum class OutputFormat { kTable, kCsv, kJson };
 
-// Collects rows, then prints them (tables need all widths first).
+// Prints rows as they arrive: CSV and JSON at once; an aligned table takes its column widths and
+// alignment (right for columns without text) from its first `width_rows` rows, held until then,
+// so any number of rows prints in bounded memory. A later, wider cell widens only its own line;
+// nothing is ever cut. Finish() prints what is held and closes the output ("(no rows)", "]").
+class RowWriter {
+ public:
+  static constexpr std::size_t kTableWidthRows = 1000;
+  RowWriter(std::ostream& out, OutputFormat format, std::vector<std::string> columns,
+            std::size_t width_rows = kTableWidthRows);
+  void Add(const std::vector<store::Cell>& row);
+  void Finish();
+
+ private:
+  void StartTable();
+  void TableLine(const std::vector<std::string>& cells);
+  void TableRow(const std::vector<store::Cell>& row);
+
+  std::ostream& out_;
+  OutputFormat format_;
+  std::vector<std::string> columns_;
+  std::size_t width_rows_;
+  std::size_t rows_ = 0;
+  bool started_ = false;  // table: header printed, widths fixed
+  std::vector<std::vector<store::Cell>> held_;
+  std::vector<std::size_t> widths_;
+  std::vector<bool> right_;
+};
+
+// Collects rows, then prints them all with one RowWriter (widths from every row).
 class TablePrinter {
  public:
   explicit TablePrinter(std::vector<std::string> columns) : columns_(std::move(columns)) {}
