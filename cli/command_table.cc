@@ -18,7 +18,7 @@ const std::vector<CommandEntry>& CommandTable() {
       {"pareto", "the Pareto set of a study's evaluations, with hypervolume and a plot", SetupPareto},
       {"eval", "run one evaluation from a spec, without a database", SetupEval},
       {"blade", "blade analyses: modes and fan plot, hover stability and root locus", SetupBlade},
-      {"db", "database maintenance (upgrade)", SetupDb},
+      {"db", "database maintenance (upgrade, backup)", SetupDb},
       {"fit", "fit a surrogate of a response and record it with its errors", SetupFit},
       {"fits", "list a study's surrogate fits and their errors", SetupFits},
       {"predict", "predict with a stored fit at the points of a CSV file", SetupPredict},

@@ -6,6 +6,7 @@ rotorstudy_test(cli_fault_injection_test SOURCES fault_injection_test.cc LIBS ro
 rotorstudy_test(cli_concurrency_test SOURCES concurrency_test.cc LIBS rotorstudy_store rotorstudy_engine SQLite::SQLite3 LABELS slow)
 rotorstudy_test(cli_query_limits_test SOURCES query_limits_test.cc LIBS rotorstudy_store rotorstudy_engine SQLite::SQLite3 LABELS fast)
 rotorstudy_test(cli_file_safety_test SOURCES file_safety_test.cc LIBS rotorstudy_store rotorstudy_engine SQLite::SQLite3 LABELS fast)
-foreach(t cli_query_limits_test cli_file_safety_test cli_rotor_study_test cli_study_test cli_workflow_test cli_command_evaluator_test cli_fault_injection_test cli_concurrency_test)
+rotorstudy_test(cli_backup_test SOURCES backup_test.cc LIBS rotorstudy_store rotorstudy_engine SQLite::SQLite3 LABELS slow)
+foreach(t cli_query_limits_test cli_file_safety_test cli_backup_test cli_rotor_study_test cli_study_test cli_workflow_test cli_command_evaluator_test cli_fault_injection_test cli_concurrency_test)
   add_dependencies(${t} rotorstudy)
 endforeach()
