@@ -1,13 +1,19 @@
-// `rotorstudy query NAME "SQL"` (read-only, with the study's views as v_evaluations and v_best)
-// and `rotorstudy export NAME --csv FILE | --json FILE` (the rows of v_evaluations).
+// `rotorstudy query NAME "SQL"` (read-only, with the study's views as v_evaluations and v_best,
+// rows streamed, a time limit) and `rotorstudy export NAME --csv FILE | --json FILE` (the rows of
+// v_evaluations, written whole or not at all, never over the database's own files).
 #include <fmt/format.h>
 
+#include <cerrno>
+#include <cmath>
+#include <cstring>
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 #include "cli/command_table.h"
 #include "cli/table_output.h"
 #include "engine/core/errors.h"
+#include "store/database_files.h"
 #include "store/query.h"
 #include "store/queue.h"
 #include "store/schema.h"
@@ -15,50 +21,68 @@
 namespace rotorstudy::cli {
 namespace {
 
+constexpr double kMaxTimeoutS = 86400.0;
+
 void Query(const GlobalOptions& options, const std::string& study, const std::string& sql, bool csv,
-           bool json) {
+           bool json, double timeout_s) {
+  if (!(timeout_s > 0.0 && timeout_s <= kMaxTimeoutS)) {
+    throw UsageError(fmt::format("--timeout must be more than 0 and at most {} seconds, not {}",
+                                 kMaxTimeoutS, timeout_s));
+  }
   {
     // Refuses a missing or empty file; expired leases go back to the queue "whenever any command
     // looks".
     store::Connection db = OpenStore(options, StoreAccess::kRead);
   }
   store::Connection db = store::OpenReadOnlyForQuery(options.db_path, study);
-  if (csv) {
-    bool header = false;
-    const auto columns = store::RunQuery(db, sql, [&](const auto& cols, const auto& row) {
-      if (!header) {
-        WriteCsvHeader(std::cout, cols);
-        header = true;
-      }
-      WriteCsvRow(std::cout, row);
-    });
-    if (!header) WriteCsvHeader(std::cout, columns);
-    return;
+  const OutputFormat format =
+      csv ? OutputFormat::kCsv : (json ? OutputFormat::kJson : OutputFormat::kTable);
+  std::optional<RowWriter> writer;
+  store::QueryOptions query_options;
+  query_options.timeout_s = timeout_s;
+  try {
+    const auto columns = store::RunQuery(
+        db, sql,
+        [&](const auto& cols, const auto& row) {
+          if (!writer) writer.emplace(std::cout, format, cols);
+          writer->Add(row);
+        },
+        query_options);
+    if (!writer) writer.emplace(std::cout, format, columns);
+  } catch (const store::QueryTimeoutError&) {
+    std::cout.flush();
+    throw InputError(
+        fmt::format("query ran longer than --timeout {} s and was interrupted", timeout_s));
   }
-  std::unique_ptr<TablePrinter> table;
-  const auto columns = store::RunQuery(db, sql, [&](const auto& cols, const auto& row) {
-    if (!table) table = std::make_unique<TablePrinter>(cols);
-    table->Add(row);
-  });
-  if (!table) table = std::make_unique<TablePrinter>(columns);
-  table->Print(std::cout, json ? OutputFormat::kJson : OutputFormat::kTable);
+  writer->Finish();
 }
 
 void Export(const GlobalOptions& options, const std::string& study, const std::string& csv_path,
             const std::string& json_path) {
   if (csv_path.empty() == json_path.empty())
     throw UsageError("export needs one of --csv FILE or --json FILE");
-  { store::Connection db = OpenStore(options); }
+  { store::Connection db = OpenStore(options, StoreAccess::kRead); }
   store::Connection db = store::OpenReadOnlyForQuery(options.db_path, study);
   const std::string path = csv_path.empty() ? json_path : csv_path;
-  const std::string temporary = path + ".partial";
-  std::ofstream out(temporary, std::ios::binary);
-  if (!out) throw InputError(fmt::format("cannot write '{}'", path));
+  store::RefuseDatabaseFileTarget(db, path, "export");
+  // Written to <path>.partial-<pid> and renamed into place: the file appears whole or not at
+  // all, and a failure (a full disk, the file size limit) removes the partial file.
+  store::PartialFile partial(path);
+  std::ofstream out(partial.path(), std::ios::binary | std::ios::trunc);
+  // The first failed write's errno, read right after it (ofstream keeps only a flag).
+  const auto check = [&] {
+    if (out) return;
+    const int error = errno;
+    throw InputError(fmt::format("cannot write '{}': {}", path,
+                                 error != 0 ? std::strerror(error) : "write failed"));
+  };
+  check();
   long long rows = 0;
   const bool as_csv = !csv_path.empty();
   bool first = true;
   const auto columns = store::RunQuery(db, "SELECT * FROM v_evaluations ORDER BY evaluation_id",
                                        [&](const auto& cols, const auto& row) {
+                                         errno = 0;
                                          if (as_csv) {
                                            if (first) WriteCsvHeader(out, cols);
                                            WriteCsvRow(out, row);
@@ -66,6 +90,7 @@ void Export(const GlobalOptions& options, const std::string& study, const std::s
                                            out << (first ? "[\n " : ",\n ");
                                            WriteJsonObject(out, cols, row);
                                          }
+                                         check();
                                          first = false;
                                          ++rows;
                                          if (!options.quiet && rows % 20000 == 0)
@@ -79,12 +104,13 @@ void Export(const GlobalOptions& options, const std::string& study, const std::s
     }
   }
   if (!as_csv) out << (first ? "]\n" : "\n]\n");
+  errno = 0;
+  out.flush();
+  check();
+  errno = 0;
   out.close();
-  if (!out) throw InputError(fmt::format("writing '{}' failed", path));
-  // The file appears whole or not at all.
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
-    throw InputError(fmt::format("cannot rename '{}' to '{}'", temporary, path));
-  }
+  check();
+  partial.Commit();
   std::cout << fmt::format("exported {} evaluations of study '{}' to {}\n", rows, study, path);
 }
 
@@ -95,13 +121,19 @@ void SetupQuery(CLI::App& command, GlobalOptions& options) {
   auto sql = std::make_shared<std::string>();
   auto csv = std::make_shared<bool>(false);
   auto json = std::make_shared<bool>(false);
+  auto timeout = std::make_shared<double>(60.0);
   command.add_option("name", *study, "study whose views v_evaluations and v_best the SQL sees")
       ->required();
   command.add_option("sql", *sql, "one read-only SQL statement")->required();
   auto* csv_flag = command.add_flag("--csv", *csv, "CSV output");
   command.add_flag("--json", *json, "JSON output")->excludes(csv_flag);
-  command.callback(
-      [&options, study, sql, csv, json] { Query(options, *study, *sql, *csv, *json); });
+  command
+      .add_option("--timeout", *timeout,
+                  "interrupt the statement after this many seconds of running (0 < S <= 86400)")
+      ->capture_default_str();
+  command.callback([&options, study, sql, csv, json, timeout] {
+    Query(options, *study, *sql, *csv, *json, *timeout);
+  });
 }
 
 void SetupExport(CLI::App& command, GlobalOptions& options) {
