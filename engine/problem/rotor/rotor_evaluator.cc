@@ -31,8 +31,13 @@ constexpr int kRotorModelVersion = 3;
 // baseline's peak bound circulation) gives 4 α_L δ ν ≈ 0.01 m²/s. Without it the relaxed wake
 // does not settle at the BVI condition (docs/physics.md §4.4).
 constexpr double kCoreGrowth = 0.01;
-// Wake updates an evaluation may take to converge (standard needs 8–14).
+// Wake updates an evaluation may take to converge (standard needs 10–16).
 constexpr int kWakeUpdateBudget = 24;
+// Anderson damping β of the circulation and blend ω of the geometry relaxation: ω = 0.5 leaves
+// the near-rotor geometry moving by 2–5 cm RMS per update and the 4/rev moments by 2–4 % after
+// convergence, 0.3 by 1–2 cm and 1–2.6 % (docs/physics.md §4.4).
+constexpr double kCirculationDamping = 0.5;
+constexpr double kGeometryRelaxation = 0.3;
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr const char* kModes[8] = {"f1", "f2", "f3", "l1", "l2", "t1", "t2", "a1"};
 constexpr const char* kLoadNames[6] = {"f4x", "f4y", "f4z", "m4x", "m4y", "m4z"};
@@ -111,7 +116,9 @@ RotorFidelity ResolveRotorFidelity(const Fidelity& fidelity) {
     f.wake.azimuth_step_deg = 10.0;
     f.wake.wake_revolutions = 3.0;
     f.wake.core_growth = kCoreGrowth;
+    f.wake.relaxation_factor = kGeometryRelaxation;
     f.wake_updates = kWakeUpdateBudget;
+    f.wake_circulation_relaxation = kCirculationDamping;
     f.relaxation_sweeps = 2;
   } else if (r.level == "high") {
     m.num_strips = 30;
@@ -121,7 +128,9 @@ RotorFidelity ResolveRotorFidelity(const Fidelity& fidelity) {
     f.wake.azimuth_step_deg = 5.0;
     f.wake.wake_revolutions = 3.0;
     f.wake.core_growth = kCoreGrowth;
+    f.wake.relaxation_factor = kGeometryRelaxation;
     f.wake_updates = kWakeUpdateBudget;
+    f.wake_circulation_relaxation = kCirculationDamping;
     f.relaxation_sweeps = 2;
   } else if (r.level != "structure") {
     throw InputError(fmt::format("rotor fidelity '{}' is not structure, fast, standard or high",

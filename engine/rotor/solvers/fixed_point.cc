@@ -82,6 +82,9 @@ FixedPointSummary SolveWithKinsol(std::vector<double>* u, const FixedPointMap& m
       s.status = FixedPointStatus::kMapFailed;
     } else if (flag == KIN_MAXITER_REACHED) {
       s.status = FixedPointStatus::kMaxIterations;
+    } else if (flag >= 0) {
+      s.status = FixedPointStatus::kSolverError;
+      s.message = "KINSOL stopped at a zero step before the map reported convergence";
     } else {
       s.status = FixedPointStatus::kSolverError;
       s.message = fmt::format("KINSol returned {}", flag);
