@@ -31,8 +31,8 @@ constexpr int kRotorModelVersion = 3;
 // baseline's peak bound circulation) gives 4 α_L δ ν ≈ 0.01 m²/s. Without it the relaxed wake
 // does not settle at the BVI condition (docs/physics.md §4.4).
 constexpr double kCoreGrowth = 0.01;
-// Wake updates an evaluation may take to converge (standard needs 10–16).
-constexpr int kWakeUpdateBudget = 24;
+// Wake updates an evaluation may take to converge (standard needs 12–20 at the BVI condition).
+constexpr int kWakeUpdateBudget = 30;
 // Anderson damping β of the circulation and blend ω of the geometry relaxation: ω = 0.5 leaves
 // the near-rotor geometry moving by 2–5 cm RMS per update and the 4/rev moments by 2–4 % after
 // convergence, 0.3 by 1–2 cm and 1–2.6 % (docs/physics.md §4.4).
@@ -81,7 +81,7 @@ std::string RotorFidelity::Canonical() const {
       "{}(aero={},stall={},pg={},a={},cd0={},strips={},cutout={},spacing={},step={},jstep={},"
       "inflow={},wake_step={},wake_revs={},updates={},sweeps={},core={},growth={},relax={},dual={}/"
       "{},"
-      "gw={},gtol={},fp={}/{},extra={},tol={},{},iters={})",
+      "gw={},gtol={},fp={}/{}/{},extra={},tol={},{},iters={})",
       level, static_cast<int>(m.attached_flow), m.dynamic_stall ? 1 : 0, m.prandtl_glauert ? 1 : 0,
       FormatExact(m.lift_curve_slope), FormatExact(m.profile_drag), m.num_strips,
       FormatExact(m.root_cutout), static_cast<int>(m.spacing), FormatExact(f.azimuth_step_deg),
@@ -92,8 +92,8 @@ std::string RotorFidelity::Canonical() const {
       FormatExact(f.wake.dual_peak_model ? f.wake.dual_peak_fraction : -1.0),
       FormatExact(f.wake.dual_peak_blend), FormatExact(f.wake_circulation_relaxation),
       FormatExact(f.wake_circulation_tolerance), static_cast<int>(f.wake_solver),
-      f.wake_anderson_depth, f.extra_wake_updates, FormatExact(f.periodicity_tolerance),
-      FormatExact(f.trim_tolerance), f.max_iterations);
+      f.wake_anderson_depth, f.wake_anderson_geometry ? 1 : 0, f.extra_wake_updates,
+      FormatExact(f.periodicity_tolerance), FormatExact(f.trim_tolerance), f.max_iterations);
 }
 
 RotorFidelity ResolveRotorFidelity(const Fidelity& fidelity) {
@@ -161,6 +161,8 @@ RotorFidelity ResolveRotorFidelity(const Fidelity& fidelity) {
       f.wake_anderson_depth = static_cast<int>(std::lround(value));
     } else if (key == "wake_relaxation") {
       f.wake_circulation_relaxation = value;
+    } else if (key == "wake_anderson_geometry") {
+      f.wake_anderson_geometry = value >= 0.5;
     } else if (key == "wake_core_growth") {
       f.wake.core_growth = value;
     } else if (key == "wake_geometry_relaxation") {

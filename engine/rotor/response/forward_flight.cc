@@ -459,34 +459,85 @@ ResponseTermination Solver::SolveWake(std::string* stage) {
   // The trim of an update is loose (30× the tolerances) until the circulation residual is near
   // the tolerance; convergence is declared only after a fully trimmed update. With the legacy
   // fixed count (tol = 0) only the last update is trimmed fully.
-  int calls = 0;
-  const FixedPointMap map = [&](const std::vector<double>& x, std::vector<double>* g) {
-    ++calls;
-    const bool final_trim = tol > 0.0 ? previous_residual_ <= 3.0 * tol : calls == budget;
-    return WakeMap(x, g, final_trim);
-  };
   FixedPointOptions fo;
   fo.method = tol > 0.0 ? options_.wake_solver : FixedPointMethod::kRelaxation;
   fo.max_iterations = budget;
   fo.anderson_depth = options_.wake_anderson_depth;
   fo.damping = options_.wake_circulation_relaxation;
-  const FixedPointSummary fp = SolveFixedPoint(&u, map, fo);
+  // With Anderson the wake geometry can be part of the iterate, x = [Γ/Γ_ref, D/c], so that the
+  // acceleration acts on the relaxation of the geometry too (not only on the circulation).
+  const bool with_geometry =
+      fo.method == FixedPointMethod::kAnderson && options_.wake_anderson_geometry;
+  const std::size_t n_gamma = u.size();
+  double gamma_ref = 0.0;
+  for (double v : u) gamma_ref = std::max(gamma_ref, std::abs(v));
+  if (!(gamma_ref > 0.0)) gamma_ref = 1.0;
+  const double chord = model_.chord();
+  auto pack = [&](const std::vector<double>& gamma, std::vector<double>* x) {
+    x->resize(n_gamma);
+    for (std::size_t i = 0; i < n_gamma; ++i) (*x)[i] = gamma[i] / gamma_ref;
+    if (!with_geometry) return;
+    for (const auto* d : {&wake_->TipDistortions(), &wake_->InboardDistortions()}) {
+      for (const Eigen::Vector3d& v : *d) {
+        for (int c = 0; c < 3; ++c) x->push_back(v(c) / chord);
+      }
+    }
+  };
+  auto unpack = [&](const std::vector<double>& x, std::vector<double>* gamma) {
+    gamma->resize(n_gamma);
+    for (std::size_t i = 0; i < n_gamma; ++i) (*gamma)[i] = x[i] * gamma_ref;
+    if (!with_geometry) return;
+    const std::size_t nodes = wake_->TipDistortions().size();
+    std::vector<Eigen::Vector3d> tip(nodes), inboard(nodes);
+    std::size_t k = n_gamma;
+    for (auto* d : {&tip, &inboard}) {
+      for (Eigen::Vector3d& v : *d) {
+        for (int c = 0; c < 3; ++c) v(c) = x[k++] * chord;
+      }
+    }
+    wake_->SetDistortion(tip, inboard);
+  };
+  // extra_wake_updates continue the same iteration (Anderson or relaxation) after convergence;
+  // the budget applies to reaching convergence.
+  int calls = 0;
+  int extra_left = options_.extra_wake_updates;
+  bool reached = false;
+  std::vector<double> gamma, gamma_new;
+  const FixedPointMap map = [&](const std::vector<double>& x, std::vector<double>* g) {
+    ++calls;
+    if (!reached && calls > budget) {
+      wake_failure_ = ResponseTermination::kWakeNotConverged;
+      return FixedPointStep::kFailed;
+    }
+    const bool final_trim =
+        reached || (tol > 0.0 ? previous_residual_ <= 3.0 * tol : calls == budget);
+    if (reached) *stage = fmt::format("extra wake update {}", calls - budget);
+    unpack(x, &gamma);
+    const FixedPointStep step = WakeMap(gamma, &gamma_new, final_trim);
+    if (step == FixedPointStep::kFailed) return step;
+    pack(gamma_new, g);
+    if (reached) return --extra_left <= 0 ? FixedPointStep::kConverged : FixedPointStep::kContinue;
+    if (step == FixedPointStep::kConverged) {
+      reached = true;
+      return extra_left <= 0 ? FixedPointStep::kConverged : FixedPointStep::kContinue;
+    }
+    return step;
+  };
+  fo.max_iterations = budget + std::max(0, options_.extra_wake_updates);
+  std::vector<double> x;
+  pack(u, &x);
+  const FixedPointSummary fp = SolveFixedPoint(&x, map, fo);
+  // The circulation of the iterate evaluated last; the wake keeps the geometry its sweeps
+  // produced, which is the one the last trim flew in.
+  for (std::size_t i = 0; i < n_gamma; ++i) u[i] = x[i] * gamma_ref;
   if (fp.status == FixedPointStatus::kMapFailed) return wake_failure_;
+  if (tol > 0.0 && !reached) return ResponseTermination::kWakeNotConverged;
   if (fp.status == FixedPointStatus::kSolverError) {
     *stage = "wake fixed point: " + fp.message;
     return ResponseTermination::kNonFinite;
   }
   if (tol > 0.0 && fp.status != FixedPointStatus::kConverged) {
     return ResponseTermination::kWakeNotConverged;
-  }
-  // Checks of the converged state: damped updates from where it stopped.
-  std::vector<double> g = wake_gamma_;
-  for (int k = 0; k < options_.extra_wake_updates; ++k) {
-    for (std::size_t i = 0; i < u.size(); ++i) {
-      u[i] = (1.0 - fo.damping) * u[i] + fo.damping * g[i];
-    }
-    *stage = fmt::format("extra wake update {}", k + 1);
-    if (WakeMap(u, &g, true) == FixedPointStep::kFailed) return wake_failure_;
   }
   auto final_wake = std::make_shared<WakeStart>();
   final_wake->num_azimuths = wake_->NumAzimuths();

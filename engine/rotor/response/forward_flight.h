@@ -79,17 +79,21 @@ struct ForwardFlightOptions {
   // times larger (WakeUpdateRecord::circulation_max; docs/physics.md §4.4). Not converged within
   // wake_updates is a kWakeNotConverged outcome. 0 = the legacy fixed count of wake_updates
   // updates without a convergence test (model version 2; for comparisons only).
-  double wake_circulation_tolerance = 0.005;
+  double wake_circulation_tolerance = 0.01;
   // Fixed-point method: KINSOL Anderson acceleration (depth wake_anderson_depth) or damped
   // relaxation; both damped by wake_circulation_relaxation.
   FixedPointMethod wake_solver = FixedPointMethod::kAnderson;
   int wake_anderson_depth = 3;
+  // kAnderson: the wake geometry (distortion / chord) is part of the accelerated iterate along
+  // with Γ / Γ_ref, not only relaxed by the sweeps.
+  bool wake_anderson_geometry = true;
   // Damping β of the circulation update, Γ_wake ← (1 − β) Γ_wake + β Γ_blade (mixed by Anderson
   // for kAnderson), in (0, 1]. The undamped outer iteration oscillates between distinct states
   // at the BVI condition (power 113 kW after one update, 156 kW after two; docs/physics.md §4.4).
   double wake_circulation_relaxation = 0.3;
-  // Damped relaxation updates run after convergence (checks of the converged state; 0 in
-  // production). They count in wake_updates of the result, not against the budget.
+  // Updates of the same iteration (Anderson or relaxation) run after convergence (checks of the
+  // converged state; 0 in production). They count in wake_updates of the result, not against
+  // the budget.
   int extra_wake_updates = 0;
   // Start of the wake (null: the Drees stage's circulation and the undistorted wake).
   std::shared_ptr<const WakeStart> initial_wake;
