@@ -20,6 +20,8 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
+// U_T / ΩR below which a station is left out of the wake residual (Solver::WakeMap).
+constexpr double kResidualMinTangential = 0.1;
 
 int StepsPerRevolution(double step_deg) { return static_cast<int>(std::lround(360.0 / step_deg)); }
 
@@ -399,15 +401,41 @@ FixedPointStep Solver::WakeMap(const std::vector<double>& u, std::vector<double>
   use_table_ = true;
   ++result_.wake_updates;
   const int iterations_before = result_.iterations;
-  const ResponseTermination t = Stage(final_trim ? 1.0 : 30.0, &z_, &last_);
+  const Eigen::VectorXd z_before = z_;
+  const std::vector<double> state_before = state_;
+  const std::vector<StallSwitch> switches_before = switches_;
+  const double roll_before = roll_;
+  ResponseTermination t = Stage(final_trim ? 1.0 : 30.0, &z_, &last_);
+  if (t == ResponseTermination::kDiverged || t == ResponseTermination::kMaxIterations) {
+    // The Broyden Jacobian carried over from the previous inflow can send the trim away after a
+    // large change of the wake: once more from the last trim with a fresh Jacobian.
+    z_ = z_before;
+    state_ = state_before;
+    switches_ = switches_before;
+    roll_ = roll_before;
+    have_jac_ = false;
+    t = Stage(final_trim ? 1.0 : 30.0, &z_, &last_);
+  }
   if (t != ResponseTermination::kConverged) {
     wake_failure_ = t;
     return FixedPointStep::kFailed;
   }
   *g = wake_gamma_;
+  // Stations with U_T < 0.1 ΩR (r/R + µ sin ψ < 0.1: reverse flow and its edge on the retreating
+  // side, < 1 % of the tip's dynamic pressure) are left out of the residual: their circulation
+  // jumps with the stall and flow-direction switches from one trim to the next (at µ = 0.35 by
+  // up to 1.7 Γ_max, keeping the RMS at 4–7 % with the geometry settled to millimetres and J_V
+  // steady to 1 %; docs/physics.md §4.4), and they carry no wake strength that matters.
+  const int ns_all = model_.num_strips();
+  const int j_all = static_cast<int>(g->size()) / ns_all;
+  const double mu = flight_.speed_ratio * std::cos(z_(2 * na_) - flight_.flight_path_angle);
   double peak = 0.0, change = 0.0, sum2 = 0.0;
-  std::size_t at = 0;
+  std::size_t at = 0, counted = 0;
   for (std::size_t i = 0; i < g->size(); ++i) {
+    const int jj = static_cast<int>(i) / ns_all;
+    const double r = model_.strips()[static_cast<int>(i) % ns_all].r_m / model_.radius();
+    if (r + mu * std::sin(kTwoPi * jj / j_all) < kResidualMinTangential) continue;
+    ++counted;
     peak = std::max(peak, std::abs((*g)[i]));
     const double d = std::abs((*g)[i] - u[i]);
     sum2 += d * d;
@@ -421,7 +449,7 @@ FixedPointStep Solver::WakeMap(const std::vector<double>& u, std::vector<double>
   w.residual_azimuth = static_cast<int>(at) / ns;
   w.residual_station = static_cast<int>(at) % ns;
   w.circulation_residual =
-      peak > 0.0 ? std::sqrt(sum2 / static_cast<double>(g->size())) / peak : 0.0;
+      peak > 0.0 && counted > 0 ? std::sqrt(sum2 / static_cast<double>(counted)) / peak : 0.0;
   w.update = result_.wake_updates;
   w.circulation_max = peak > 0.0 ? change / peak : 0.0;
   w.geometry_rms_m = sweep.rotor_rms_change;
@@ -457,7 +485,8 @@ ResponseTermination Solver::SolveWake(std::string* stage) {
   if (budget < 1) return ResponseTermination::kConverged;
   *stage = "wake updates";
   // The trim of an update is loose (30× the tolerances) until the circulation residual is near
-  // the tolerance; convergence is declared only after a fully trimmed update. With the legacy
+  // the tolerance (or a third of the budget is used); convergence is declared only after a fully
+  // trimmed update. With the legacy
   // fixed count (tol = 0) only the last update is trimmed fully.
   FixedPointOptions fo;
   fo.method = tol > 0.0 ? options_.wake_solver : FixedPointMethod::kRelaxation;
@@ -509,8 +538,12 @@ ResponseTermination Solver::SolveWake(std::string* stage) {
       wake_failure_ = ResponseTermination::kWakeNotConverged;
       return FixedPointStep::kFailed;
     }
+    // Full trims once the residual is near the tolerance, or after a third of the budget: a
+    // loosely trimmed circulation carries noise of its own (at µ = 0.35 it kept the residual at
+    // 4–6 % for 30 loose updates).
     const bool final_trim =
-        reached || (tol > 0.0 ? previous_residual_ <= 3.0 * tol : calls == budget);
+        reached ||
+        (tol > 0.0 ? previous_residual_ <= 3.0 * tol || 3 * calls > budget : calls == budget);
     if (reached) *stage = fmt::format("extra wake update {}", calls - budget);
     unpack(x, &gamma);
     const FixedPointStep step = WakeMap(gamma, &gamma_new, final_trim);
@@ -561,12 +594,15 @@ void Solver::Finish(const Eigen::VectorXd& z, const Evaluation& e) {
   r.rotor_advance_ratio = flight_.speed_ratio * std::cos(gamma);
   r.climb_inflow = flight_.speed_ratio * std::sin(gamma);
   r.thrust_coefficient = e.mean.force.z() / q_area_;
-  r.hub_loads = HubLoadsFromIdenticalBlades(r.root_loads, nb_);
-  r.vibratory = HubLoadHarmonics(r.hub_loads, nb_);
-  r.vibratory_nd =
-      Nondimensionalize(r.vibratory, MakeHubLoadScales(m0_, model_.omega(), model_.radius()));
-  r.j_v = VibrationObjective(r.vibratory_nd);
-  r.power_w = PowerObjective(r.hub_loads, model_.omega());
+  // A solve that stopped before the recorded revolution (diverged, non-finite) has no loads.
+  if (!r.root_loads.empty()) {
+    r.hub_loads = HubLoadsFromIdenticalBlades(r.root_loads, nb_);
+    r.vibratory = HubLoadHarmonics(r.hub_loads, nb_);
+    r.vibratory_nd =
+        Nondimensionalize(r.vibratory, MakeHubLoadScales(m0_, model_.omega(), model_.radius()));
+    r.j_v = VibrationObjective(r.vibratory_nd);
+    r.power_w = PowerObjective(r.hub_loads, model_.omega());
+  }
   r.power_coefficient = r.power_w / (q_area_ * model_.omega() * model_.radius());
   r.strip_radius_m.clear();
   double sum = 0.0, weight = 0.0;
