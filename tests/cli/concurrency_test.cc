@@ -145,10 +145,13 @@ TEST_F(ConcurrencyCli, SigtermFinishesTheCurrentEvaluationAndStops) {
 }
 
 // Issue 10, item 4: the schema of a new file is created once, under one lock, whoever comes
-// first; the others wait and then see all of it.
+// first; the others wait and then see all of it. The file is new and empty (0 bytes): every
+// write command may give an empty file the schema, while only `study create` makes a missing
+// one (docs/cli.md, "The database file"), so all three race to create the schema.
 TEST_F(ConcurrencyCli, TwoCreatesAndAWorkerOnANewFileAllSucceed) {
   for (int trial = 0; trial < 10; ++trial) {
     for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(db_ + suffix);
+    std::ofstream(db_).close();
     const pid_t a =
         Spawn({"study", "create", "--spec", Example("branin.toml")}, dir_.File("create-a.err"));
     const pid_t b =
