@@ -66,7 +66,10 @@ double Seconds(std::chrono::steady_clock::time_point since) {
 class Heartbeat {
  public:
   Heartbeat(const std::string& db_path, double lease_s, std::atomic<bool>* cancel)
-      : db_(OpenExisting(db_path)), lease_s_(lease_s), cancel_(cancel), thread_([this] { Loop(); }) {}
+      : db_(OpenExisting(db_path)),
+        lease_s_(lease_s),
+        cancel_(cancel),
+        thread_([this] { Loop(); }) {}
   ~Heartbeat() {
     {
       std::lock_guard<std::mutex> lock(mutex_);
