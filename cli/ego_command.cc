@@ -257,31 +257,10 @@ void TopUpInitialDesigns(store::Connection& db, const store::StudyRecord& study,
   }
   const int n = target - have;
   const std::uint64_t seed = DeriveSeed(run_seed, "ego-olh");
-  store::NewSample sample;
-  sbo::OlhDesign design;
-  if (existing.empty()) {
-    design = sbo::OptimalLatinHypercube(n, d, seed);
-    sample.generator = "olh-ese";
-  } else {
-    Eigen::MatrixXd unit(have, d);
-    for (int i = 0; i < have; ++i) {
-      const std::vector<double> u = study.space.ToUnit(existing[static_cast<std::size_t>(i)]);
-      for (int j = 0; j < d; ++j) unit(i, j) = std::clamp(u[static_cast<std::size_t>(j)], 0.0, 1.0);
-    }
-    design = sbo::AugmentLatinHypercube(unit, n, seed, sbo::OlhOptions{});
-    design.points = design.points.bottomRows(n).eval();
-    sample.generator = "olh-ese-augment";
-  }
-  const int ordinal = store::NextSampleOrdinal(db, study.id);
-  sample.seed = seed;
-  sample.phi_p = design.summary.phi_p;
-  sample.min_distance = design.summary.min_distance;
+  store::NewSample sample = DrawOlhSample(study.space, existing, n, seed, sbo::OlhOptions{});
   sample.settings_json =
       nlohmann::json({{"ego_run", run_ordinal}, {"existing", have}, {"drawn", n}}).dump();
-  for (Eigen::Index i = 0; i < design.points.rows(); ++i) {
-    const Eigen::VectorXd row = design.points.row(i).transpose();
-    sample.points.push_back(study.space.FromUnit(std::vector<double>(row.data(), row.data() + d)));
-  }
+  const int ordinal = store::NextSampleOrdinal(db, study.id);
   store::RecordSampleAndEnqueue(db, study, ordinal, sample, 0);
   Progress(options,
            fmt::format("initial designs: {} existing + {} drawn ({}, seed {:#018x})", have, n,

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 
 namespace rotorstudy::cli {
@@ -42,6 +43,38 @@ store::StudyDefinition MakeStudyDefinition(const problem::StudySpec& spec,
   }
   d.conditions = resolved.conditions;
   return d;
+}
+
+store::NewSample DrawOlhSample(const DesignSpace& space, const std::vector<DesignVector>& existing,
+                               int n, std::uint64_t seed, const sbo::OlhOptions& options,
+                               sbo::OlhSummary* summary) {
+  const int d = static_cast<int>(space.dimension());
+  sbo::OlhDesign design;
+  store::NewSample sample;
+  if (existing.empty()) {
+    design = sbo::OptimalLatinHypercube(n, d, seed, options);
+    sample.generator = "olh-ese";
+  } else {
+    Eigen::MatrixXd unit(static_cast<Eigen::Index>(existing.size()), d);
+    for (std::size_t i = 0; i < existing.size(); ++i) {
+      const std::vector<double> u = space.ToUnit(existing[i]);
+      for (int j = 0; j < d; ++j)
+        unit(static_cast<Eigen::Index>(i), j) =
+            std::clamp(u[static_cast<std::size_t>(j)], 0.0, 1.0);
+    }
+    design = sbo::AugmentLatinHypercube(unit, n, seed, options);
+    design.points = design.points.bottomRows(n).eval();
+    sample.generator = "olh-ese-augment";
+  }
+  sample.seed = seed;
+  sample.phi_p = design.summary.phi_p;
+  sample.min_distance = design.summary.min_distance;
+  for (Eigen::Index i = 0; i < design.points.rows(); ++i) {
+    const Eigen::VectorXd row = design.points.row(i).transpose();
+    sample.points.push_back(space.FromUnit(std::vector<double>(row.data(), row.data() + d)));
+  }
+  if (summary != nullptr) *summary = design.summary;
+  return sample;
 }
 
 std::string HostName() {

@@ -248,10 +248,6 @@ void CheckWorkerOptions(const WorkerOptions& options, int min_jobs) {
   }
 }
 
-}  // namespace
-
-namespace {
-
 // The claim loop proper. `held` is the claim taken and not yet written back, released or failed,
 // so that the caller can give it back when the loop ends in an exception.
 void ClaimLoop(const WorkerOptions& options, int index, store::Connection& db,

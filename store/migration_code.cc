@@ -10,7 +10,6 @@
 
 #include "engine/problem/evaluator_factory.h"
 #include "engine/problem/spec/study_spec.h"
-#include "store/sql_util.h"
 #include "store/study_store.h"
 
 namespace rotorstudy::store {
@@ -44,36 +43,6 @@ std::optional<std::string> NewCommandIdentity(const StoredStudy& study) {
   }
 }
 
-// The point with `identity` (inserted with the values of `x` when new).
-std::int64_t PointWithIdentity(Connection& c, const std::string& identity,
-                               const std::string& evaluator_identity,
-                               const std::string& condition_text, const std::string& fidelity,
-                               const DesignVector& x) {
-  Statement insert = c.Prepare(fmt::format(
-      "INSERT INTO design_point (identity, evaluator_identity, condition_text, fidelity_text, "
-      "dimension, created_at) VALUES (?, ?, ?, ?, ?, {}) ON CONFLICT (identity) DO NOTHING "
-      "RETURNING point_id",
-      kNowSql));
-  insert.Bind(1, identity).Bind(2, evaluator_identity).Bind(3, condition_text).Bind(4, fidelity);
-  insert.Bind(5, static_cast<std::int64_t>(x.size()));
-  if (insert.Step()) {
-    const std::int64_t point_id = insert.Int(0);
-    insert.Run();
-    Statement value =
-        c.Prepare("INSERT INTO point_value (point_id, position, value) VALUES (?, ?, ?)");
-    for (std::size_t i = 0; i < x.size(); ++i) {
-      value.Reset();
-      value.Bind(1, point_id).Bind(2, static_cast<std::int64_t>(i)).Bind(3, x[i]);
-      value.Run();
-    }
-    return point_id;
-  }
-  Statement find = c.Prepare("SELECT point_id FROM design_point WHERE identity = ?");
-  find.Bind(1, identity);
-  find.Step();
-  return find.Int(0);
-}
-
 // Moves everything of the study that names `from` to `to`: its evaluations, the results they
 // produced, its samples, EGO proposals, optimization candidates and HHC runs.
 void MovePoint(Connection& c, std::int64_t study_id, std::int64_t from, std::int64_t to) {
@@ -91,7 +60,7 @@ void MovePoint(Connection& c, std::int64_t study_id, std::int64_t from, std::int
       "UPDATE hhc_run SET point_id = ?3 WHERE point_id = ?2 AND study_id = ?1",
   };
   for (const char* sql : statements) {
-    Statement s = c.Prepare(sql);
+    Statement s = c.Cached(sql);
     s.Bind(1, study_id).Bind(2, from).Bind(3, to);
     s.Run();
   }
@@ -113,10 +82,7 @@ void RekeyStudy(Connection& c, const StoredStudy& study, const std::string& iden
   while (s.Step()) points.push_back({s.Int(0), s.Text(1), s.Text(2)});
   for (const Point& p : points) {
     const DesignVector x = LoadPoint(c, p.id);
-    const std::string point_identity =
-        PointIdentityFromCanonical(identity, p.condition_text, p.fidelity, x);
-    const std::int64_t to =
-        PointWithIdentity(c, point_identity, identity, p.condition_text, p.fidelity, x);
+    const std::int64_t to = UpsertPointByParts(c, identity, p.condition_text, p.fidelity, x);
     MovePoint(c, study.id, p.id, to);
   }
 }
@@ -129,21 +95,24 @@ int RelinkOrRequeue(Connection& c) {
       "SELECT e.evaluation_id, e.point_id FROM evaluation e JOIN result r ON r.result_id = "
       "e.result_id WHERE r.point_id <> e.point_id ORDER BY e.evaluation_id");
   while (s.Step()) stale.emplace_back(s.Int(0), s.Int(1));
+  Statement own = c.Prepare("SELECT result_id FROM result WHERE point_id = ? AND status = 'ok'");
+  Statement link =
+      c.Prepare("UPDATE evaluation SET result_id = ?, cached = 1 WHERE evaluation_id = ?");
+  Statement requeue = c.Prepare(
+      "UPDATE evaluation SET status = 0, result_id = NULL, cached = 0, attempts = 0, worker = "
+      "NULL, host = NULL, claim_token = NULL, lease_expires_at = NULL, started_at = NULL, "
+      "finished_at = NULL, error = NULL WHERE evaluation_id = ?");
   int requeued = 0;
   for (const auto& [evaluation, point] : stale) {
-    Statement own = c.Prepare("SELECT result_id FROM result WHERE point_id = ? AND status = 'ok'");
+    own.Reset();
     own.Bind(1, point);
     if (own.Step()) {
-      Statement link =
-          c.Prepare("UPDATE evaluation SET result_id = ?, cached = 1 WHERE evaluation_id = ?");
+      link.Reset();
       link.Bind(1, own.Int(0)).Bind(2, evaluation);
       link.Run();
       continue;
     }
-    Statement requeue = c.Prepare(
-        "UPDATE evaluation SET status = 0, result_id = NULL, cached = 0, attempts = 0, worker = "
-        "NULL, host = NULL, claim_token = NULL, lease_expires_at = NULL, started_at = NULL, "
-        "finished_at = NULL, error = NULL WHERE evaluation_id = ?");
+    requeue.Reset();
     requeue.Bind(1, evaluation);
     requeue.Run();
     ++requeued;

@@ -270,17 +270,18 @@ DesignVector LoadPoint(Connection& connection, std::int64_t point_id) {
   return DesignVector(std::move(values));
 }
 
-std::int64_t UpsertPoint(Connection& connection, const StudyRecord& study,
-                         const Condition& condition, const DesignVector& x) {
+std::int64_t UpsertPointByParts(Connection& connection, const std::string& evaluator_identity,
+                                const std::string& condition_canonical, const std::string& fidelity,
+                                const DesignVector& x) {
   Statement insert_point = connection.Cached(fmt::format(
       "INSERT INTO design_point (identity, evaluator_identity, condition_text, fidelity_text, "
       "dimension, created_at) VALUES (?, ?, ?, ?, ?, {}) ON CONFLICT (identity) DO NOTHING "
       "RETURNING point_id",
       kNowSql));
   const std::string identity =
-      PointIdentity(study.evaluator_identity, condition, study.fidelity, x);
-  insert_point.Bind(1, identity).Bind(2, study.evaluator_identity);
-  insert_point.Bind(3, condition.Canonical()).Bind(4, study.fidelity);
+      PointIdentityFromCanonical(evaluator_identity, condition_canonical, fidelity, x);
+  insert_point.Bind(1, identity).Bind(2, evaluator_identity);
+  insert_point.Bind(3, condition_canonical).Bind(4, fidelity);
   insert_point.Bind(5, static_cast<std::int64_t>(x.size()));
   if (insert_point.Step()) {
     const std::int64_t point_id = insert_point.Int(0);
@@ -298,6 +299,12 @@ std::int64_t UpsertPoint(Connection& connection, const StudyRecord& study,
   find_point.Bind(1, identity);
   find_point.Step();
   return find_point.Int(0);
+}
+
+std::int64_t UpsertPoint(Connection& connection, const StudyRecord& study,
+                         const Condition& condition, const DesignVector& x) {
+  return UpsertPointByParts(connection, study.evaluator_identity, condition.Canonical(),
+                            study.fidelity, x);
 }
 
 std::vector<EnqueueOutcome> EnqueueInTransaction(Connection& connection, const StudyRecord& study,

@@ -93,6 +93,11 @@ DesignVector LoadPoint(Connection& connection, std::int64_t point_id);
 // values) when new; inside the caller's transaction. Returns its point_id.
 std::int64_t UpsertPoint(Connection& connection, const StudyRecord& study,
                          const Condition& condition, const DesignVector& x);
+// The same for a point given by its parts: the point with PointIdentityFromCanonical(...),
+// created with the values of x when new (migrations re-key points through it).
+std::int64_t UpsertPointByParts(Connection& connection, const std::string& evaluator_identity,
+                                const std::string& condition_canonical, const std::string& fidelity,
+                                const DesignVector& x);
 
 struct EnqueueOutcome {
   std::int64_t evaluation_id = 0;

@@ -3,8 +3,11 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <fstream>
+#include <sstream>
 
 #include "tests/support/test_support.h"
 
@@ -29,6 +32,38 @@ class CliTest : public ::testing::Test {
   }
   void MustSucceed(const RunResult& r) {
     ASSERT_EQ(r.exit_code, 0) << "stdout: " << r.out << "\nstderr: " << r.err;
+  }
+  // Starts `rotorstudy --db <scratch> args...` in the background, stdout to /dev/null, stderr to
+  // `stderr_path`.
+  pid_t Spawn(const std::vector<std::string>& args, const std::string& stderr_path) {
+    std::vector<std::string> argv = {Binary(), "--db", db_};
+    argv.insert(argv.end(), args.begin(), args.end());
+    const pid_t pid = fork();
+    if (pid == 0) {
+      FILE* err = std::freopen(stderr_path.c_str(), "w", stderr);
+      (void)err;
+      FILE* out = std::freopen("/dev/null", "w", stdout);
+      (void)out;
+      std::vector<char*> raw;
+      for (auto& a : argv) raw.push_back(a.data());
+      raw.push_back(nullptr);
+      execv(raw[0], raw.data());
+      _exit(127);
+    }
+    return pid;
+  }
+  // The exit code, or 128 + signal; -1 while still running when `block` is false.
+  int Wait(pid_t pid, bool block = true) {
+    int status = 0;
+    const pid_t done = waitpid(pid, &status, block ? 0 : WNOHANG);
+    if (done == 0) return -1;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  }
+  std::string Slurp(const std::string& path) {
+    std::ifstream in(path);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
   }
 
   ScratchDir dir_;

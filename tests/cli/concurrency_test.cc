@@ -12,38 +12,8 @@
 
 namespace rotorstudy::testing {
 
-class ConcurrencyCli : public CliTest {
- protected:
-  // Starts `rotorstudy --db <db> args...` in the background with stderr to a file.
-  pid_t Spawn(const std::vector<std::string>& args, const std::string& stderr_path) {
-    std::vector<std::string> argv = {Binary(), "--db", db_};
-    argv.insert(argv.end(), args.begin(), args.end());
-    const pid_t pid = fork();
-    if (pid == 0) {
-      FILE* err = std::freopen(stderr_path.c_str(), "w", stderr);
-      (void)err;
-      FILE* out = std::freopen("/dev/null", "w", stdout);
-      (void)out;
-      std::vector<char*> raw;
-      for (auto& a : argv) raw.push_back(a.data());
-      raw.push_back(nullptr);
-      execv(raw[0], raw.data());
-      _exit(127);
-    }
-    return pid;
-  }
-  int Wait(pid_t pid) {
-    int status = 0;
-    waitpid(pid, &status, 0);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  }
-  std::string Slurp(const std::string& path) {
-    std::ifstream in(path);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
-};
+// Background processes (Spawn, Wait, Slurp) come from CliTest.
+class ConcurrencyCli : public CliTest {};
 
 TEST_F(ConcurrencyCli, EightWorkersCompleteTwoThousandEvaluationsExactlyOnce) {
   MustSucceed(Rs({"study", "create", "--spec", Example("hartmann6.toml")}));

@@ -40,37 +40,6 @@ class LimitsCli : public CliTest {
     return r;
   }
 
-  // Starts `rotorstudy --db <db> args...` in the background, stdout to /dev/null, stderr to a file.
-  pid_t Spawn(const std::vector<std::string>& args, const std::string& stderr_path) {
-    std::vector<std::string> argv = {Binary(), "--db", db_};
-    argv.insert(argv.end(), args.begin(), args.end());
-    const pid_t pid = fork();
-    if (pid == 0) {
-      FILE* err = std::freopen(stderr_path.c_str(), "w", stderr);
-      (void)err;
-      FILE* out = std::freopen("/dev/null", "w", stdout);
-      (void)out;
-      std::vector<char*> raw;
-      for (auto& a : argv) raw.push_back(a.data());
-      raw.push_back(nullptr);
-      execv(raw[0], raw.data());
-      _exit(127);
-    }
-    return pid;
-  }
-  // The exit code, or 128 + signal; -1 while still running when `block` is false.
-  int Wait(pid_t pid, bool block = true) {
-    int status = 0;
-    const pid_t done = waitpid(pid, &status, block ? 0 : WNOHANG);
-    if (done == 0) return -1;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  }
-  std::string Slurp(const std::string& path) {
-    std::ifstream in(path);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
   // Names of the files in the scratch directory whose name contains `part`.
   std::vector<std::string> FilesContaining(const std::string& part) {
     std::vector<std::string> names;

@@ -55,9 +55,11 @@ check_common() {  # check_common RUN
   head -n 1 "$DEMO_OUT/hartmann6.csv" | grep -q 'x1' || fail "run $run: hartmann6.csv has no header"
   # Every EGO run stopped, for a reason the demo's settings lead to.
   expect "run $run: every EGO run stopped" "SELECT count(*) FROM ego_run WHERE state <> 'stopped'" 0
+  local rotor_reasons=max_iterations  # one per EGO run so far
+  [[ $run == 2 ]] && rotor_reasons=max_iterations,max_iterations
   expect "run $run: demo-rotor-ego stops after its two iterations" \
     "SELECT group_concat(stop_reason) FROM ego_run JOIN study USING (study_id) WHERE name = 'demo-rotor-ego'" \
-    "$(printf 'max_iterations%.0s,' $(seq "$run") | sed 's/,$//')"
+    "$rotor_reasons"
   local reason
   for study in branin-ego zdt1-ego; do
     reason=$(sql "SELECT stop_reason FROM ego_run JOIN study USING (study_id) WHERE name = '$study' ORDER BY ordinal DESC LIMIT 1")
