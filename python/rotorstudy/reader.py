@@ -10,9 +10,9 @@ from . import columns as _columns
 from .backend import open_backend
 from .errors import NotADatabaseError, SchemaVersionError, StudyNotFoundError
 
-# The schema versions this reader was written against (migrations/0001 … 0007). It reads the
+# The schema versions this reader was written against (migrations/0001 … 0008). It reads the
 # latest only, as the rotorstudy binary does: an older file needs `rotorstudy db upgrade`.
-SCHEMA_VERSION = 7
+SCHEMA_VERSION = 8
 KNOWN_SCHEMA_VERSIONS = tuple(range(1, SCHEMA_VERSION + 1))
 
 # Environment variable that hides pandas (any value but "", "0"): every method returns lists.

@@ -17,6 +17,7 @@
 #include "engine/problem/rotor/rotor_design_context.h"
 #include "engine/problem/rotor/rotor_evaluator.h"
 #include "engine/problem/rotor/rotor_fidelity.h"
+#include "engine/rotor/acoustics/rotor_noise.h"
 #include "engine/rotor/aeroelastic/aeroelastic_model.h"
 #include "engine/rotor/response/forward_flight.h"
 #include "engine/rotor/stability/hover_stability.h"
@@ -36,16 +37,18 @@ struct RotorEvaluationState {
   const RotorEvaluatorOptions* options = nullptr;
   RotorFidelity fidelity;
   rotor::FlightCondition flight;
+  std::string condition_name;
   const std::atomic<bool>* cancel = nullptr;
   bool Cancelled() const { return cancel != nullptr && cancel->load(); }
 
   std::vector<std::pair<std::string, double>> outputs;  // in RotorOutputSpecs() order
   nlohmann::json detail;
-  rotor::HoverStabilitySummary stability;             // HoverStabilityStage
-  std::optional<rotor::BladeAeroelasticModel> model;  // ForwardFlightStage
-  rotor::ForwardFlightResult forward_flight;          // ForwardFlightStage
-  std::vector<rotor::StressSection> stress_sections;  // StressStage: one per FE node
-  rotor::BladeStressResult stress;                    // StressStage
+  rotor::HoverStabilitySummary stability;                   // HoverStabilityStage
+  std::optional<rotor::BladeAeroelasticModel> model;        // ForwardFlightStage
+  rotor::ForwardFlightResult forward_flight;                // ForwardFlightStage
+  std::vector<rotor::StressSection> stress_sections;        // StressStage: one per FE node
+  rotor::BladeStressResult stress;                          // StressStage
+  std::optional<rotor::acoustics::RotorNoiseResult> noise;  // NoiseStage, where it applies
 
   // The result with the outputs so far and the detail JSON (moves the outputs out).
   EvaluationResult Ok();
@@ -84,13 +87,18 @@ StageResult ForwardFlightStage(const RotorDesignContext& design, RotorEvaluation
 // cannot be evaluated.
 StageResult StressStage(const RotorDesignContext& design, RotorEvaluationState& state);
 
+// Carpet and microphone acoustics of the trimmed revolution where RotorNoiseSettings applies
+// (the forward flight recorded its acoustic sources); fails when the acoustics cannot be
+// computed (a source not subsonic toward an observer).
+StageResult NoiseStage(const RotorDesignContext& design, RotorEvaluationState& state);
+
 // The forward-flight outputs, the histories, disk and stress detail; fails for a non-finite
 // output. Always ends the pipeline.
 StageResult OutputStage(const RotorDesignContext& design, RotorEvaluationState& state);
 
 // Every stage in order.
 inline constexpr RotorEvaluationStage kRotorEvaluationStages[] = {
-    StructureStage,     HoverStabilityStage, CheapConstraintGateStage,
-    ForwardFlightStage, StressStage,         OutputStage};
+    StructureStage, HoverStabilityStage, CheapConstraintGateStage, ForwardFlightStage, StressStage,
+    NoiseStage,     OutputStage};
 
 }  // namespace rotorstudy::problem

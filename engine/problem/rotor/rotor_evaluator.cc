@@ -24,14 +24,16 @@ namespace {
 // wake_circulation_tolerance) instead of 4 updates, with Squire/Bhagwat–Leishman core growth of
 // the tip vortices (WakeSettings::core_growth); a solve that does not converge within its budget
 // fails.
-constexpr int kRotorModelVersion = 3;
+// 4: the carpet and skid-microphone acoustics (Farassat 1A; outputs j_n, j_n_smooth, bvispl_*,
+// nh06…nh17) at the conditions of the [noise] section; loads and motion unchanged.
+constexpr int kRotorModelVersion = 4;
 constexpr double kDeg = std::numbers::pi / 180.0;
 
 }  // namespace
 
 bool RotorEvaluatorOptions::IsValid(std::string* why) const {
   return structure.IsValid(why) && aircraft.IsValid(why) && stability.IsValid(why) &&
-         stress.IsValid(why);
+         stress.IsValid(why) && noise.IsValid(why);
 }
 
 std::vector<OutputSpec> RotorOutputSpecs() {
@@ -96,6 +98,21 @@ std::vector<OutputSpec> RotorOutputSpecs() {
       {"wake_residual", "-",
        "RMS of Gamma_blade - Gamma_wake over the disk / Gamma_max after the last wake update"});
   specs.push_back({"f4z_ratio", "-", "f4z / max(f4x, f4y) of the converged solution"});
+  specs.push_back({"j_n", "Pa",
+                   "noise objective: sum of the carpet points' BVI-band rms pressures whose level "
+                   "is >= threshold_db (Eq. 7.2)"});
+  specs.push_back({"j_n_smooth", "Pa",
+                   "j_n with a soft threshold: each point weighted by a logistic function of "
+                   "(level - threshold_db) / smooth_width_db"});
+  specs.push_back({"bvispl_max_db", "dB", "highest carpet BVI level (6th-40th BPF) re 20 uPa"});
+  specs.push_back({"bvispl_max_x", "m", "its carpet position, x aft of the hub"});
+  specs.push_back({"bvispl_max_y", "m", "its carpet position, y to starboard"});
+  specs.push_back({"bvispl_mic_db", "dB", "BVI level (6th-40th BPF) at the skid microphone"});
+  for (int h = 6; h <= 17; ++h) {
+    specs.push_back(
+        {fmt::format("nh{:02d}", h), "Pa",
+         fmt::format("amplitude of BPF harmonic {} at the skid microphone (Eq. 7.67)", h)});
+  }
   return specs;
 }
 
@@ -121,7 +138,7 @@ std::string RotorEvaluator::Identity() const {
   return fmt::format(
       "rotor/{} [{}] cw={} cdf={} xfa={} zfa={} xfc={} zfc={} xt={} zt={} ct_stability={} "
       "zeta_min={} margin_modes={} damping={} stability_model=({},{},{},{},{},{}) allowable={} "
-      "skip_infeasible={}{}",
+      "skip_infeasible={}{} {}",
       kRotorModelVersion, structure_.Identity(), FormatExact(a.weight_coefficient),
       FormatExact(a.fuselage_drag_coefficient), FormatExact(a.xfa), FormatExact(a.zfa),
       FormatExact(a.xfc), FormatExact(a.zfc), FormatExact(a.tail_rotor_arm),
@@ -130,7 +147,7 @@ std::string RotorEvaluator::Identity() const {
       FormatExact(s.model.profile_drag), FormatExact(s.model.root_cutout),
       static_cast<int>(s.model.spacing), s.model.num_strips, static_cast<int>(s.aerodynamics),
       FormatExact(options_.stress.allowable_pa), options_.skip_forward_flight_when_infeasible,
-      levels);
+      levels, options_.noise.Canonical());
 }
 
 const DesignSpace& RotorEvaluator::Space() const { return problem().configuration().space(); }
@@ -186,6 +203,7 @@ EvaluationResult RotorEvaluator::Evaluate(const DesignVector& x, const Condition
                                         condition.parameters.at("flight_path_angle_deg") * kDeg};
   state.detail["model"] = fmt::format("rotor/{}", kRotorModelVersion);
   state.detail["fidelity"] = state.fidelity.level;
+  state.condition_name = condition.name;
   state.detail["condition"] = {{"name", condition.name},
                                {"advance_ratio", state.flight.speed_ratio},
                                {"flight_path_angle_deg", state.flight.flight_path_angle / kDeg}};

@@ -21,6 +21,7 @@
 
 #include "engine/core/evaluator.h"
 #include "engine/problem/rotor/rotor_fidelity.h"
+#include "engine/problem/rotor/rotor_noise_settings.h"
 #include "engine/problem/rotor/structure_evaluator.h"
 #include "engine/rotor/aeroelastic/aeroelastic_model.h"
 #include "engine/rotor/response/forward_flight.h"
@@ -37,11 +38,14 @@ struct RotorEvaluatorOptions {
   rotor::StressOptions stress;             // σY/1.5
   // Skip the forward flight for designs that violate a cheap constraint (seed L6247–6250).
   bool skip_forward_flight_when_infeasible = true;
+  // Carpet and microphone acoustics of the trimmed solution (the [noise] section).
+  RotorNoiseSettings noise;
   bool IsValid(std::string* why) const;
 };
 
 // Names, units and descriptions of every output, in order: StructuralOutputSpecs(), then the
-// hover-stability outputs, then the forward-flight outputs (absent when skipped).
+// hover-stability outputs, then the forward-flight outputs (absent when skipped), then the noise
+// outputs (only where RotorNoiseSettings applies).
 std::vector<OutputSpec> RotorOutputSpecs();
 
 class RotorEvaluator : public Evaluator {

@@ -14,6 +14,8 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 StageResult ForwardFlightStage(const RotorDesignContext& design, RotorEvaluationState& state) {
   if (state.Cancelled()) return EvaluationResult::Failed("cancelled");
   const rotor::RotorParameters& rotor = state.problem->configuration().rotor();
+  state.fidelity.flight.record_acoustic_sources =
+      state.options->noise.AppliesTo(state.condition_name);
   const RotorFidelity& fid = state.fidelity;
   const rotor::BladeAeroelasticModel& model = state.model.emplace(
       design.structure.analysis, rotor.chord_m, fid.model, design.reference_axis_offset);

@@ -115,6 +115,48 @@ nlohmann::json Disk(const rotor::ForwardFlightResult& ff, double radius_m) {
   return disk;
 }
 
+void AddNoiseOutputs(const rotor::acoustics::RotorNoiseResult& noise,
+                     std::vector<std::pair<std::string, double>>& out) {
+  out.emplace_back("j_n", noise.j_n);
+  out.emplace_back("j_n_smooth", noise.j_n_smooth);
+  out.emplace_back("bvispl_max_db", noise.loudest.level_db);
+  out.emplace_back("bvispl_max_x", noise.loudest_x_m);
+  out.emplace_back("bvispl_max_y", noise.loudest_y_m);
+  out.emplace_back("bvispl_mic_db", noise.microphone_bvi_db);
+  for (int h = 0; h < 12; ++h) out.emplace_back(fmt::format("nh{:02d}", h + 6), noise.nh[h]);
+}
+
+// The carpet map (levels per point, x fastest) and one revolution at the microphone.
+nlohmann::json NoiseDetail(const rotor::acoustics::RotorNoiseResult& noise) {
+  const rotor::acoustics::RotorNoiseOptions& o = noise.options;
+  const int n = o.carpet.points_per_side;
+  std::vector<double> axis, level_db;
+  for (int i = 0; i < n; ++i) {
+    axis.push_back(Round7(o.carpet.half_width_radii * (-1.0 + 2.0 * i / (n - 1))));
+  }
+  for (double l : noise.carpet_bvi_db) level_db.push_back(std::round(l * 1000.0) / 1000.0);
+  const rotor::acoustics::ObserverRecord& mic = noise.microphone_record;
+  std::vector<double> t, thickness, loading;
+  for (std::size_t j = 0; j < mic.thickness.size(); ++j) {
+    t.push_back(Round7(mic.TimeAt(static_cast<int>(j))));
+    thickness.push_back(Round7(mic.thickness[j]));
+    loading.push_back(Round7(mic.loading[j]));
+  }
+  return {{"path", rotor::acoustics::ToString(o.path)},
+          {"threshold_db", o.threshold_db},
+          {"carpet",
+           {{"depth_over_radius", o.carpet.depth_radii},
+            {"tilt_about_y_deg", o.carpet.tilt_about_y_rad / kDeg},
+            {"x_over_radius", axis},
+            {"y_over_radius", axis},
+            {"bvispl_db", level_db}}},
+          {"microphone",
+           {{"position_m", {noise.microphone.x(), noise.microphone.y(), noise.microphone.z()}},
+            {"t_s", t},
+            {"thickness_pa", thickness},
+            {"loading_pa", loading}}}};
+}
+
 nlohmann::json StressDetail(const RotorEvaluationState& state) {
   const rotor::BladeStressResult& stress = state.stress;
   std::vector<double> node_s, node_vm;
@@ -137,6 +179,7 @@ nlohmann::json StressDetail(const RotorEvaluationState& state) {
 
 StageResult OutputStage(const RotorDesignContext&, RotorEvaluationState& state) {
   AddScalarOutputs(state);
+  if (state.noise) AddNoiseOutputs(*state.noise, state.outputs);
   for (const auto& [name, value] : state.outputs) {
     if (!std::isfinite(value)) {
       return state.FailedWithDetail(fmt::format("output {} is not finite", name));
@@ -145,6 +188,7 @@ StageResult OutputStage(const RotorDesignContext&, RotorEvaluationState& state) 
   state.detail["histories"] = Histories(state.forward_flight);
   state.detail["disk"] = Disk(state.forward_flight, state.model->radius());
   state.detail["stress"] = StressDetail(state);
+  if (state.noise) state.detail["noise"] = NoiseDetail(*state.noise);
   return state.Ok();
 }
 

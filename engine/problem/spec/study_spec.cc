@@ -384,7 +384,7 @@ StudySpec ParseStudySpec(std::string_view text, const std::string& source,
   }
   reader.CheckKeys(root, "",
                    {"study", "problem", "design_variables", "outputs", "conditions", "designs",
-                    "constraints", "queue", "ego"});
+                    "constraints", "queue", "ego", "noise"});
   StudySpec spec;
   spec.source = source;
   spec.text = std::string(text);
@@ -549,6 +549,57 @@ StudySpec ParseStudySpec(std::string_view text, const std::string& source,
                       spec.structural_constraints.resonance_clearance_per_rev);
     std::string why;
     if (!spec.structural_constraints.IsValid(&why)) reader.Fail(constraints, "constraints", why);
+  }
+
+  if (const toml::table* noise = reader.Table(root, "noise", false)) {
+    if (spec.kind != ProblemKind::kRotor) {
+      reader.Fail(noise, "noise", "the [noise] section applies to rotor studies");
+    }
+    reader.CheckKeys(
+        *noise, "noise.",
+        {"enabled", "conditions", "path", "threshold_db", "smooth_width_db", "carpet_depth",
+         "carpet_half_width", "carpet_points", "carpet_horizontal", "microphone", "panels_per_side",
+         "samples_per_revolution", "thickness_ratio"});
+    RotorNoiseSettings& n = spec.noise;
+    auto boolean = [&](const char* key, bool* value) {
+      const toml::node* node = noise->get(key);
+      if (node == nullptr) return;
+      if (!node->is_boolean())
+        reader.Fail(node, fmt::format("noise.{}", key), "must be true or false");
+      *value = node->value<bool>().value();
+    };
+    boolean("enabled", &n.enabled);
+    boolean("carpet_horizontal", &n.carpet_horizontal);
+    if (noise->get("conditions") != nullptr)
+      n.conditions = reader.Strings(*noise, "noise.", "conditions");
+    n.path = reader.String(*noise, "noise.", "path", false, n.path);
+    rotor::acoustics::RotorNoiseOptions& o = n.options;
+    o.threshold_db = reader.Number(*noise, "noise.", "threshold_db", false, o.threshold_db);
+    o.smooth_width_db =
+        reader.Number(*noise, "noise.", "smooth_width_db", false, o.smooth_width_db);
+    o.carpet.depth_radii =
+        reader.Number(*noise, "noise.", "carpet_depth", false, o.carpet.depth_radii);
+    o.carpet.half_width_radii =
+        reader.Number(*noise, "noise.", "carpet_half_width", false, o.carpet.half_width_radii);
+    o.carpet.points_per_side = static_cast<int>(
+        reader.Integer(*noise, "noise.", "carpet_points", false, o.carpet.points_per_side));
+    o.chordwise_panels = static_cast<int>(
+        reader.Integer(*noise, "noise.", "panels_per_side", false, o.chordwise_panels));
+    o.samples_per_revolution = static_cast<int>(reader.Integer(
+        *noise, "noise.", "samples_per_revolution", false, o.samples_per_revolution));
+    n.thickness_ratio =
+        reader.Number(*noise, "noise.", "thickness_ratio", false, n.thickness_ratio);
+    if (const toml::node* mic = noise->get("microphone")) {
+      const toml::array* array = mic->as_array();
+      if (array == nullptr || array->size() != 3 || !(*array)[0].is_number() ||
+          !(*array)[1].is_number() || !(*array)[2].is_number()) {
+        reader.Fail(mic, "noise.microphone",
+                    "must be [x, y, z] in units of R (hub frame: x aft, y starboard, z up)");
+      }
+      for (int c = 0; c < 3; ++c) o.microphone_radii(c) = (*array)[c].value<double>().value();
+    }
+    std::string why;
+    if (!n.IsValid(&why)) reader.Fail(noise, "noise", why);
   }
 
   FoldedNames column_names;  // variables and outputs share the views' columns

@@ -12,6 +12,7 @@
 #include "engine/core/condition.h"
 #include "engine/core/design_space.h"
 #include "engine/core/evaluation.h"
+#include "engine/problem/rotor/rotor_noise_settings.h"
 #include "engine/problem/rotor/structural_constraints.h"
 #include "engine/sbo/doe/olh.h"
 
@@ -92,6 +93,11 @@ struct StudySpec {
   // [constraints] stress = true makes margin_stress (Eqs. 7.10–7.12) a constraint; off by default
   // because the calibrated baseline itself exceeds σY/1.5 at the root (docs/physics.md §4).
   bool stress_constraint = false;
+  // Rotor acoustics, the [noise] section (rotor_noise_settings.h): enabled, conditions, path,
+  // threshold_db, smooth_width_db, carpet_depth, carpet_half_width, carpet_points,
+  // carpet_horizontal, microphone = [x, y, z] (units of R), panels_per_side,
+  // samples_per_revolution, thickness_ratio.
+  RotorNoiseSettings noise;
 
   std::vector<DesignVariable> variables;  // declared ones (command); empty = the evaluator's
   std::vector<OutputSpec> outputs;        // declared ones (command); empty = the evaluator's

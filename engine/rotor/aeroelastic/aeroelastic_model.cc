@@ -597,6 +597,42 @@ void BladeAeroelasticModel::Evaluate(double psi, const double* state, const Blad
   }
 }
 
+void BladeAeroelasticModel::AcousticSamples(double psi, const double* state,
+                                            const BladeControls& controls,
+                                            const FlightInputs& flight, const StallSwitch* switches,
+                                            std::vector<StripAcousticSample>* out) const {
+  Frame fr;
+  ModalVector yddot;
+  Core(psi, state, controls, flight, switches, nullptr, &yddot, &fr);
+  out->resize(strips_.size());
+  const Mat3 to_r = fr.tbr.transpose();  // B components → rotating hub frame components
+  for (std::size_t i = 0; i < strips_.size(); ++i) {
+    const StripScratch& sc = scratch_[i];
+    Vec3 l(0.0, sc.loads.p_eta, sc.loads.p_zeta);
+    if (options_.apparent_mass) {
+      const Vec3 acc = sc.accel_map * yddot;
+      for (int c = 0; c < 3; ++c) {
+        l(1) += sc.sens.loads[4][c] * acc(c);
+        l(2) += sc.sens.loads[5][c] * acc(c);
+      }
+    }
+    // Rows of Tde are the deformed axes (x', η toward the leading edge, ζ up) in B, first order
+    // in the slopes: orthonormalize (Gram–Schmidt) for the acoustic panels.
+    const double* t = sc.tde;
+    const Vec3 span = Vec3(t[0], t[1], t[2]).normalized();
+    Vec3 chord = -Vec3(t[3], t[4], t[5]);
+    chord = (chord - chord.dot(span) * span).normalized();
+    const Vec3 normal = chord.cross(span);
+    const double d = aero_[i].section().reference_axis_aft_of_quarter_chord;
+    StripAcousticSample& o = (*out)[i];
+    o.quarter_chord = to_r * (sc.position - d * chord);
+    o.axes.col(0) = to_r * chord;
+    o.axes.col(1) = to_r * normal;
+    o.axes.col(2) = to_r * span;
+    o.force_per_span = to_r * ApplyTransposed(t, l);
+  }
+}
+
 void BladeAeroelasticModel::RootLoads(const Frame& fr, const ModalVector& y,
                                       const ModalVector& ydot, const ModalVector& yddot,
                                       BladeSnapshot* out) const {

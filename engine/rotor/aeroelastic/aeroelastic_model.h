@@ -129,6 +129,18 @@ struct BladeSnapshot {
   std::vector<StripSample> strips;  // num_strips entries
 };
 
+// One strip as an acoustic source at one instant (issue 16): rotating hub frame components
+// (î_r radial outward, ĵ_r toward the leading edge, k̂_r along Ω; hub_loads.h), from the hub
+// centre, deformed blade.
+struct StripAcousticSample {
+  Eigen::Vector3d quarter_chord = Eigen::Vector3d::Zero();  // quarter-chord point [m]
+  // Section axes as columns: chordwise ê_c (leading → trailing edge), normal ê_n (toward the
+  // upper surface), spanwise ê_s (along the deformed elastic axis, outboard); orthonormal.
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();
+  // Aerodynamic force on the blade per unit span, apparent mass included [N/m].
+  Eigen::Vector3d force_per_span = Eigen::Vector3d::Zero();
+};
+
 class BladeAeroelasticModel {
  public:
   // `blade` must hold a modal model (BladeAnalysisOptions::build_modal_model) with at most
@@ -168,6 +180,10 @@ class BladeAeroelasticModel {
                 const FlightInputs& flight, const StallSwitch* switches, double* dstate,
                 BladeSnapshot* snapshot) const;
   BladeSnapshot MakeSnapshot() const;
+  // Every strip's acoustic source sample at (ψ, state) (num_strips entries in *out).
+  void AcousticSamples(double psi, const double* state, const BladeControls& controls,
+                       const FlightInputs& flight, const StallSwitch* switches,
+                       std::vector<StripAcousticSample>* out) const;
   // Advances the ONERA case logic over an accepted step of dpsi [rad] ending at (ψ, state).
   void UpdateStall(double psi, const double* state, const BladeControls& controls,
                    const FlightInputs& flight, double dpsi, StallSwitch* switches) const;

@@ -212,6 +212,7 @@ Solver::Evaluation Solver::Revolution(const Eigen::VectorXd& z, double step_deg,
     r.record_pitch.clear();
     r.record_strips.clear();
     r.record_section_loads.clear();
+    r.acoustic_sources.clear();
   }
   Eigen::Vector3d force = Eigen::Vector3d::Zero(), moment = Eigen::Vector3d::Zero();
   std::vector<BladeRootLoads> root;
@@ -233,6 +234,11 @@ Solver::Evaluation Solver::Revolution(const Eigen::VectorXd& z, double step_deg,
       r.root_loads.push_back(snap.root);
       r.tip_deflection.push_back(snap.tip_deflection);
       r.tip_twist.push_back(snap.tip_twist_rad);
+      if (options_.record_acoustic_sources) {
+        r.acoustic_sources.emplace_back();
+        model_.AcousticSamples(psi, x, controls, flight, switches.data(),
+                               &r.acoustic_sources.back());
+      }
       if (s % record_every == 0) {
         r.record_psi.push_back(psi);
         r.record_y.emplace_back(x, x + n);

@@ -110,6 +110,9 @@ struct ForwardFlightOptions {
   double trim_tolerance = 1e-4;          // max residual / W and / (W R)
   int initial_revolutions = 3;           // time marching at the initial trim before shooting
   double record_azimuth_step_deg = 5.0;  // disk samples and stress azimuths
+  // Record every strip's acoustic source sample at every step of the trimmed revolution
+  // (ForwardFlightResult::acoustic_sources), for the noise prediction.
+  bool record_acoustic_sources = false;
   bool IsValid(std::string* why) const;
 };
 
@@ -169,6 +172,9 @@ struct ForwardFlightResult {
   std::vector<std::vector<StripSample>> record_strips;
   std::vector<std::vector<BladeRootLoads>> record_section_loads;  // BladeSnapshot::section_loads
   std::vector<double> strip_radius_m;                             // strip midpoints from the shaft
+  // With ForwardFlightOptions::record_acoustic_sources: at every ψ of `psi`, every strip's
+  // source sample (rotating hub frame; aeroelastic_model.h).
+  std::vector<std::vector<StripAcousticSample>> acoustic_sources;
 };
 
 // Solves the trimmed periodic response of `model` (which fixes the aerodynamic model and

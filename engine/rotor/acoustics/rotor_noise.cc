@@ -1,0 +1,95 @@
+// Rotor noise at the carpet and the microphone; see rotor_noise.h.
+#include "engine/rotor/acoustics/rotor_noise.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "engine/core/errors.h"
+#include "engine/rotor/acoustics/bpf_harmonics.h"
+#include "engine/rotor/acoustics/observer_march.h"
+
+namespace rotorstudy::rotor::acoustics {
+
+const char* ToString(AcousticPath path) {
+  return path == AcousticPath::kPanel ? "panel" : "compact";
+}
+
+bool RotorNoiseOptions::IsValid(std::string* message) const {
+  std::string m;
+  std::string sub;
+  if (!std::isfinite(threshold_db)) {
+    m = fmt::format("noise threshold_db = {} must be finite", threshold_db);
+  } else if (!(smooth_width_db > 0.0) || !std::isfinite(smooth_width_db)) {
+    m = fmt::format("noise smooth_width_db = {} must be finite and > 0", smooth_width_db);
+  } else if (!carpet.IsValid(&sub)) {
+    m = "noise carpet: " + sub;
+  } else if (!microphone_radii.allFinite()) {
+    m = "noise microphone position must be finite";
+  } else if (chordwise_panels < 2 || chordwise_panels > 256) {
+    m = fmt::format("noise panels_per_side = {} must be in [2, 256]", chordwise_panels);
+  } else if (samples_per_revolution < 64 || samples_per_revolution > 65536) {
+    m = fmt::format("noise samples_per_revolution = {} must be in [64, 65536]",
+                    samples_per_revolution);
+  }
+  if (!m.empty() && message != nullptr) *message = m;
+  return m.empty();
+}
+
+RotorNoiseResult ComputeRotorNoise(const RotorNoiseInput& in, const RotorNoiseOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw InputError(why);
+  if (2 * kBviLastHarmonic * in.num_blades >= options.samples_per_revolution ||
+      options.samples_per_revolution % in.num_blades != 0) {
+    throw InputError(fmt::format(
+        "noise samples_per_revolution = {} must be a multiple of the {} blades and exceed {} "
+        "(twice the 40th BPF harmonic)",
+        options.samples_per_revolution, in.num_blades, 2 * kBviLastHarmonic * in.num_blades));
+  }
+  RotorNoiseResult r;
+  r.options = options;
+  r.carpet_points = CarpetObservers(in.radius, options.carpet);
+  r.microphone = in.radius * options.microphone_radii;
+  std::vector<Eigen::Vector3d> observers = r.carpet_points;
+  observers.push_back(r.microphone);
+
+  ObserverOptions o;
+  o.num_blades = in.num_blades;
+  o.samples_per_revolution = options.samples_per_revolution;
+  o.hub_velocity = in.hub_velocity;
+  o.medium = in.medium;
+  std::vector<ObserverRecord> records;
+  if (options.path == AcousticPath::kPanel) {
+    records = ComputeObserverPressures(
+        PanelHistoryFromSections(in.rotor_speed, in.num_azimuths, in.num_strips, in.sections,
+                                 options.chordwise_panels),
+        observers, o);
+  } else {
+    records = ComputeObserverPressures(
+        CompactHistoryFromSections(in.rotor_speed, in.num_azimuths, in.num_strips, in.sections),
+        observers, o);
+  }
+  const std::size_t nc = r.carpet_points.size();
+  r.carpet_bvi_rms_pa.reserve(nc);
+  r.carpet_bvi_db.reserve(nc);
+  for (std::size_t i = 0; i < nc; ++i) {
+    const BviBand band = BviBandOf(records[i].Total(), in.num_blades);
+    r.carpet_bvi_rms_pa.push_back(band.rms);
+    r.carpet_bvi_db.push_back(band.level_db);
+  }
+  r.j_n = NoiseObjective(r.carpet_bvi_rms_pa, options.threshold_db);
+  r.j_n_smooth =
+      NoiseObjectiveSmooth(r.carpet_bvi_rms_pa, options.threshold_db, options.smooth_width_db);
+  r.loudest = LoudestPoint(r.carpet_bvi_rms_pa);
+  const int n = options.carpet.points_per_side;
+  const double h = options.carpet.half_width_radii * in.radius;
+  r.loudest_x_m = -h + 2.0 * h * (r.loudest.index % n) / (n - 1);
+  r.loudest_y_m = -h + 2.0 * h * (r.loudest.index / n) / (n - 1);
+  r.microphone_record = std::move(records.back());
+  const std::vector<double> mic = r.microphone_record.Total();
+  r.nh = NoiseControlHarmonics(mic, in.num_blades);
+  r.microphone_bvi_db = BviBandOf(mic, in.num_blades).level_db;
+  return r;
+}
+
+}  // namespace rotorstudy::rotor::acoustics
