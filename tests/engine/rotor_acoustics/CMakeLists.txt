@@ -10,3 +10,5 @@ rotorstudy_test(rotor_acoustics_noise_metrics_test SOURCES noise_metrics_test.cc
   LIBS rotorstudy_engine_rotor LABELS fast)
 rotorstudy_test(rotor_acoustics_marching_test SOURCES marching_test.cc
   LIBS rotorstudy_engine_rotor LABELS fast)
+rotorstudy_test(rotor_acoustics_section_history_test SOURCES section_history_test.cc
+  LIBS rotorstudy_engine_rotor LABELS fast)
