@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
+#include "cli/noise_plots.h"
 #include "cli/svg_plot.h"
 #include "engine/core/errors.h"
 
@@ -191,6 +192,11 @@ std::vector<std::string> WriteEvaluationPlots(const std::string& detail_json,
   WriteText(inflow_path, RenderDiskSvg(disk_psi, radius, grid("inflow_ratio"),
                                        title + ": inflow ratio (positive down)", "lambda"));
   written.push_back(inflow_path);
+  if (j.contains("noise")) {
+    for (std::string& path : WriteNoisePlots(j["noise"], directory, title)) {
+      written.push_back(std::move(path));
+    }
+  }
   return written;
 }
 

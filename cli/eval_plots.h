@@ -10,7 +10,8 @@
 namespace rotorstudy::cli {
 
 // Writes hub_forces.svg, hub_moments.svg, tip_deflection.svg, disk_alpha.svg and
-// disk_inflow.svg into `directory` (created if needed) and returns their paths, or returns
+// disk_inflow.svg (and, with acoustics, carpet_bvispl.svg and microphone_pressure.svg;
+// noise_plots.h) into `directory` (created if needed) and returns their paths, or returns
 // nothing when the detail has no forward-flight histories (e.g. a design skipped for a cheap
 // constraint). `title` prefixes every plot title. Throws InputError for unparsable JSON or files
 // that cannot be written.

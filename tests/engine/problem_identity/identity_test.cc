@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/core/errors.h"
 #include "engine/problem/evaluator_factory.h"
 #include "engine/problem/spec/study_spec.h"
 
@@ -34,6 +35,19 @@ TEST(EvaluatorIdentity, EveryRotorSettingThatChangesAnOutputChangesTheIdentity) 
       "[constraints]\nip_ratio_min = 0.85\n",
       "[constraints]\nresonance_clearance = 0.04\n",
       "[constraints]\npreset = \"chapter10\"\n",
+      "[noise]\nenabled = false\n",
+      "[noise]\nconditions = [\"bvi\", \"ds\"]\n",
+      "[noise]\npath = \"panel\"\n",
+      "[noise]\nthreshold_db = 105\n",
+      "[noise]\nsmooth_width_db = 2\n",
+      "[noise]\ncarpet_depth = 1.0\n",
+      "[noise]\ncarpet_half_width = 1.5\n",
+      "[noise]\ncarpet_points = 9\n",
+      "[noise]\ncarpet_horizontal = false\n",
+      "[noise]\nmicrophone = [0.3, -0.25, -0.55]\n",
+      "[noise]\npanels_per_side = 8\n",
+      "[noise]\nsamples_per_revolution = 2048\n",
+      "[noise]\nthickness_ratio = 0.09\n",
   };
   std::set<std::string> identities;
   for (const auto& v : variants) {
@@ -44,6 +58,20 @@ TEST(EvaluatorIdentity, EveryRotorSettingThatChangesAnOutputChangesTheIdentity) 
   const std::string config1 =
       "[study]\nname = \"r\"\nseed = 1\n[problem]\nkind = \"rotor\"\nconfiguration = 1\n";
   EXPECT_TRUE(identities.insert(IdentityOf(config1)).second);
+}
+
+TEST(EvaluatorIdentity, NoiseSectionDefaultsAreTheDefaultIdentityAndBadKeysAreRefused) {
+  const std::string base = IdentityOf(kRotorHead);
+  EXPECT_EQ(IdentityOf(std::string(kRotorHead) +
+                       "[noise]\nenabled = true\nconditions = [\"bvi\"]\nthreshold_db = 110\n"),
+            base);
+  EXPECT_THROW(IdentityOf(std::string(kRotorHead) + "[noise]\nthreshold = 100\n"), SpecError);
+  EXPECT_THROW(IdentityOf(std::string(kRotorHead) + "[noise]\npath = \"rays\"\n"), SpecError);
+  EXPECT_THROW(IdentityOf(std::string(kRotorHead) + "[noise]\nmicrophone = [0.3, 0.25]\n"),
+               SpecError);
+  EXPECT_THROW(IdentityOf("[study]\nname = \"b\"\nseed = 1\n[problem]\nkind = \"benchmark\"\n"
+                          "function = \"branin\"\n[noise]\nenabled = true\n"),
+               SpecError);
 }
 
 TEST(EvaluatorIdentity, StudyRolesAndTheSeedDoNotChangeTheRotorIdentity) {
