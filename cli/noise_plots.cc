@@ -199,10 +199,11 @@ std::vector<std::string> WriteNoisePlots(const nlohmann::json& noise, const std:
     plot.title = fmt::format("{}: pressure at the skid microphone, one revolution", title);
     plot.x_label = "observer time [ms]";
     plot.y_label = "acoustic pressure [Pa]";
-    std::vector<double> t = Numbers(mic.at("t_s"), "t");
-    for (double& v : t) v *= 1e3;
     const std::vector<double> thickness = Numbers(mic.at("thickness_pa"), "thickness");
     const std::vector<double> loading = Numbers(mic.at("loading_pa"), "loading");
+    const double period_ms = 1e3 * mic.at("period_s").get<double>();
+    std::vector<double> t;
+    for (std::size_t j = 0; j < loading.size(); ++j) t.push_back(period_ms * j / loading.size());
     std::vector<double> total(loading.size());
     for (std::size_t i = 0; i < total.size() && i < thickness.size(); ++i) {
       total[i] = thickness[i] + loading[i];

@@ -1,1 +1,3 @@
 rotorstudy_bench(bench_acoustics SOURCES acoustics_bench.cc LIBS rotorstudy_engine_rotor)
+rotorstudy_bench(bench_rotor_noise_stage SOURCES rotor_noise_stage_bench.cc
+  LIBS rotorstudy_engine_problem)

@@ -136,9 +136,8 @@ nlohmann::json NoiseDetail(const rotor::acoustics::RotorNoiseResult& noise) {
   }
   for (double l : noise.carpet_bvi_db) level_db.push_back(std::round(l * 1000.0) / 1000.0);
   const rotor::acoustics::ObserverRecord& mic = noise.microphone_record;
-  std::vector<double> t, thickness, loading;
+  std::vector<double> thickness, loading;
   for (std::size_t j = 0; j < mic.thickness.size(); ++j) {
-    t.push_back(Round7(mic.TimeAt(static_cast<int>(j))));
     thickness.push_back(Round7(mic.thickness[j]));
     loading.push_back(Round7(mic.loading[j]));
   }
@@ -152,7 +151,8 @@ nlohmann::json NoiseDetail(const rotor::acoustics::RotorNoiseResult& noise) {
             {"bvispl_db", level_db}}},
           {"microphone",
            {{"position_m", {noise.microphone.x(), noise.microphone.y(), noise.microphone.z()}},
-            {"t_s", t},
+            {"period_s", mic.period},  // samples at t_j = j period / count
+
             {"thickness_pa", thickness},
             {"loading_pa", loading}}}};
 }
