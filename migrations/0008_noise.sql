@@ -22,3 +22,4 @@ ALTER TABLE result ADD COLUMN nh14 REAL;  -- [Pa] amplitude of BPF harmonic 14 a
 ALTER TABLE result ADD COLUMN nh15 REAL;  -- [Pa] amplitude of BPF harmonic 15 at the skid microphone
 ALTER TABLE result ADD COLUMN nh16 REAL;  -- [Pa] amplitude of BPF harmonic 16 at the skid microphone
 ALTER TABLE result ADD COLUMN nh17 REAL;  -- [Pa] amplitude of BPF harmonic 17 at the skid microphone
+ALTER TABLE result ADD COLUMN margin_noise REAL;  -- [-] j_n / j_n_limit - 1, the noise constraint ([noise] j_n_limit)

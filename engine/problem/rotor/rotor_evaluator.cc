@@ -113,6 +113,9 @@ std::vector<OutputSpec> RotorOutputSpecs() {
         {fmt::format("nh{:02d}", h), "Pa",
          fmt::format("amplitude of BPF harmonic {} at the skid microphone (Eq. 7.67)", h)});
   }
+  specs.push_back({"margin_noise", "-",
+                   "j_n / j_n_limit - 1 (noise constraint, <= 0 feasible; only with [noise] "
+                   "j_n_limit)"});
   return specs;
 }
 

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "engine/core/design_space.h"
 
@@ -25,6 +26,8 @@ bool RotorNoiseSettings::IsValid(std::string* why) const {
     m = fmt::format("noise.path = '{}' is not \"auto\", \"compact\" or \"panel\"", path);
   } else if (!(thickness_ratio > 0.0 && thickness_ratio <= 0.3)) {
     m = fmt::format("noise.thickness_ratio = {} must be in (0, 0.3]", thickness_ratio);
+  } else if (!(j_n_limit_pa >= 0.0) || !std::isfinite(j_n_limit_pa)) {
+    m = fmt::format("noise.j_n_limit = {} must be finite and > 0 (Pa)", j_n_limit_pa);
   } else if (!options.IsValid(&m)) {
     m = "noise: " + m;
   }
@@ -39,13 +42,13 @@ std::string RotorNoiseSettings::Canonical() const {
   const rotor::acoustics::RotorNoiseOptions& o = options;
   return fmt::format(
       "noise=(conditions={} path={} horizontal={} tc={} threshold={} width={} depth={} half={} "
-      "points={} mic={},{},{} panels={} samples={})",
+      "points={} mic={},{},{} panels={} samples={} limit={})",
       conds, path, carpet_horizontal ? 1 : 0, FormatExact(thickness_ratio),
       FormatExact(o.threshold_db), FormatExact(o.smooth_width_db),
       FormatExact(o.carpet.depth_radii), FormatExact(o.carpet.half_width_radii),
       o.carpet.points_per_side, FormatExact(o.microphone_radii.x()),
       FormatExact(o.microphone_radii.y()), FormatExact(o.microphone_radii.z()), o.chordwise_panels,
-      o.samples_per_revolution);
+      o.samples_per_revolution, FormatExact(j_n_limit_pa));
 }
 
 }  // namespace rotorstudy::problem

@@ -19,6 +19,8 @@ struct RotorNoiseSettings {
   // rather than normal to the shaft.
   bool carpet_horizontal = true;
   double thickness_ratio = 0.12;  // t/c of the NACA 00xx section (PHYSICS.md §3 row 6)
+  // > 0: the output margin_noise = j_n / j_n_limit_pa − 1, a constraint (≤ 0 feasible) [Pa].
+  double j_n_limit_pa = 0.0;
   // Threshold, smooth width, carpet grid, microphone, panels per side, observer samples.
   rotor::acoustics::RotorNoiseOptions options;
 

@@ -115,7 +115,7 @@ nlohmann::json Disk(const rotor::ForwardFlightResult& ff, double radius_m) {
   return disk;
 }
 
-void AddNoiseOutputs(const rotor::acoustics::RotorNoiseResult& noise,
+void AddNoiseOutputs(const rotor::acoustics::RotorNoiseResult& noise, double j_n_limit_pa,
                      std::vector<std::pair<std::string, double>>& out) {
   out.emplace_back("j_n", noise.j_n);
   out.emplace_back("j_n_smooth", noise.j_n_smooth);
@@ -124,6 +124,7 @@ void AddNoiseOutputs(const rotor::acoustics::RotorNoiseResult& noise,
   out.emplace_back("bvispl_max_y", noise.loudest_y_m);
   out.emplace_back("bvispl_mic_db", noise.microphone_bvi_db);
   for (int h = 0; h < 12; ++h) out.emplace_back(fmt::format("nh{:02d}", h + 6), noise.nh[h]);
+  if (j_n_limit_pa > 0.0) out.emplace_back("margin_noise", noise.j_n / j_n_limit_pa - 1.0);
 }
 
 // The carpet map (levels per point, x fastest) and one revolution at the microphone.
@@ -179,7 +180,7 @@ nlohmann::json StressDetail(const RotorEvaluationState& state) {
 
 StageResult OutputStage(const RotorDesignContext&, RotorEvaluationState& state) {
   AddScalarOutputs(state);
-  if (state.noise) AddNoiseOutputs(*state.noise, state.outputs);
+  if (state.noise) AddNoiseOutputs(*state.noise, state.options->noise.j_n_limit_pa, state.outputs);
   for (const auto& [name, value] : state.outputs) {
     if (!std::isfinite(value)) {
       return state.FailedWithDetail(fmt::format("output {} is not finite", name));

@@ -559,7 +559,7 @@ StudySpec ParseStudySpec(std::string_view text, const std::string& source,
         *noise, "noise.",
         {"enabled", "conditions", "path", "threshold_db", "smooth_width_db", "carpet_depth",
          "carpet_half_width", "carpet_points", "carpet_horizontal", "microphone", "panels_per_side",
-         "samples_per_revolution", "thickness_ratio"});
+         "samples_per_revolution", "thickness_ratio", "j_n_limit"});
     RotorNoiseSettings& n = spec.noise;
     auto boolean = [&](const char* key, bool* value) {
       const toml::node* node = noise->get(key);
@@ -589,6 +589,12 @@ StudySpec ParseStudySpec(std::string_view text, const std::string& source,
         *noise, "noise.", "samples_per_revolution", false, o.samples_per_revolution));
     n.thickness_ratio =
         reader.Number(*noise, "noise.", "thickness_ratio", false, n.thickness_ratio);
+    if (noise->get("j_n_limit") != nullptr) {
+      n.j_n_limit_pa = reader.Number(*noise, "noise.", "j_n_limit", false, 0.0);
+      if (!(n.j_n_limit_pa > 0.0)) {
+        reader.Fail(noise->get("j_n_limit"), "noise.j_n_limit", "must be > 0 (Pa)");
+      }
+    }
     if (const toml::node* mic = noise->get("microphone")) {
       const toml::array* array = mic->as_array();
       if (array == nullptr || array->size() != 3 || !(*array)[0].is_number() ||

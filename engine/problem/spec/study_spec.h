@@ -96,7 +96,7 @@ struct StudySpec {
   // Rotor acoustics, the [noise] section (rotor_noise_settings.h): enabled, conditions, path,
   // threshold_db, smooth_width_db, carpet_depth, carpet_half_width, carpet_points,
   // carpet_horizontal, microphone = [x, y, z] (units of R), panels_per_side,
-  // samples_per_revolution, thickness_ratio.
+  // samples_per_revolution, thickness_ratio, j_n_limit (Pa: adds the constraint margin_noise).
   RotorNoiseSettings noise;
 
   std::vector<DesignVariable> variables;  // declared ones (command); empty = the evaluator's

@@ -3,6 +3,7 @@
 // result to another; settings that change nothing the evaluator returns leave it alone.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <set>
 #include <string>
 #include <vector>
@@ -48,6 +49,7 @@ TEST(EvaluatorIdentity, EveryRotorSettingThatChangesAnOutputChangesTheIdentity) 
       "[noise]\npanels_per_side = 8\n",
       "[noise]\nsamples_per_revolution = 2048\n",
       "[noise]\nthickness_ratio = 0.09\n",
+      "[noise]\nj_n_limit = 50\n",
   };
   std::set<std::string> identities;
   for (const auto& v : variants) {
@@ -72,6 +74,18 @@ TEST(EvaluatorIdentity, NoiseSectionDefaultsAreTheDefaultIdentityAndBadKeysAreRe
   EXPECT_THROW(IdentityOf("[study]\nname = \"b\"\nseed = 1\n[problem]\nkind = \"benchmark\"\n"
                           "function = \"branin\"\n[noise]\nenabled = true\n"),
                SpecError);
+}
+
+TEST(EvaluatorIdentity, TheNoiseMarginIsADefaultConstraintOnlyWithAJnLimit) {
+  auto constraints = [](const std::string& toml) {
+    return ResolveStudy(ParseStudySpec(toml, "identity_test", "/")).constraints;
+  };
+  auto has = [](const std::vector<std::string>& v) {
+    return std::find(v.begin(), v.end(), "margin_noise") != v.end();
+  };
+  EXPECT_FALSE(has(constraints(kRotorHead)));
+  EXPECT_TRUE(has(constraints(std::string(kRotorHead) + "[noise]\nj_n_limit = 50\n")));
+  EXPECT_THROW(constraints(std::string(kRotorHead) + "[noise]\nj_n_limit = 0\n"), SpecError);
 }
 
 TEST(EvaluatorIdentity, StudyRolesAndTheSeedDoNotChangeTheRotorIdentity) {

@@ -119,6 +119,20 @@ TEST(RotorNoiseEvaluator, JnFollowsEquation72OverTheStoredCarpetMap) {
   EXPECT_EQ(EvaluateBaseline(options, Bvi()).Output("j_n"), 0.0);
 }
 
+TEST(RotorNoiseEvaluator, JnLimitAddsTheNoiseMargin) {
+  const EvaluationResult plain = EvaluateBaseline({}, Bvi());
+  ASSERT_TRUE(plain.ok()) << plain.reason;
+  for (const auto& [name, value] : plain.outputs) EXPECT_NE(name, "margin_noise");
+  RotorEvaluatorOptions limited;
+  // The fast level's J_N is 0 at 110 dB; at its loudest level minus 6 dB it is positive.
+  limited.noise.options.threshold_db = plain.Output("bvispl_max_db") - 6.0;
+  limited.noise.j_n_limit_pa = 1e-3;
+  const EvaluationResult r = EvaluateBaseline(limited, Bvi());
+  ASSERT_TRUE(r.ok()) << r.reason;
+  ASSERT_GT(r.Output("j_n"), 0.0);
+  EXPECT_DOUBLE_EQ(r.Output("margin_noise"), r.Output("j_n") / 1e-3 - 1.0);
+}
+
 TEST(RotorNoiseEvaluator, OtherConditionsOnlyWhenAsked) {
   EXPECT_EQ(CountNoiseOutputs(EvaluateBaseline({}, Ds())), 0);
   RotorEvaluatorOptions both;
