@@ -2,6 +2,7 @@
 // design with the spec's evaluator, no database; `rotorstudy eval NAME --evaluation ID` evaluates a
 // stored evaluation's design again (its condition and fidelity) and prints the stored values
 // beside. Prints every output and whether the design is feasible; exit code 1 when it failed.
+// `--flap [NAME:]2c=1.5,3s=-0.5` (repeatable) sets the prescribed input of the spec's flaps.
 #include <fmt/format.h>
 
 #include <chrono>
@@ -30,6 +31,7 @@ struct EvalArgs {
   std::string condition;
   std::string fidelity;
   std::string plot_dir;
+  std::vector<std::string> flap;  // --flap, in order
   bool json = false;
 };
 
@@ -47,7 +49,17 @@ EvalInput FromSpec(const EvalArgs& args) {
   const std::string design = DesignText(args.design, args.point);
   if (design.empty()) throw UsageError("eval --spec FILE needs --design NAME or --point x1,x2,…");
   EvalInput input;
-  input.study = problem::ResolveStudy(problem::LoadStudySpec(args.spec));
+  problem::StudySpec spec = problem::LoadStudySpec(args.spec);
+  for (const std::string& flap : args.flap) {
+    if (!spec.flaps.present()) {
+      throw UsageError(fmt::format(
+          "--flap needs flaps: the spec {} has no [flaps] section (layout = \"dual-servo\" or "
+          "\"plain\")",
+          args.spec));
+    }
+    problem::ApplyFlapInput(flap, &spec.flaps);
+  }
+  input.study = problem::ResolveStudy(spec);
   input.x = problem::ParseDesign(input.study, design);
   input.condition = input.study.conditions.front();
   if (!args.condition.empty()) {
@@ -67,10 +79,10 @@ EvalInput FromSpec(const EvalArgs& args) {
 
 EvalInput FromStore(const GlobalOptions& options, const EvalArgs& args) {
   if (!args.spec.empty() || !args.design.empty() || !args.point.empty() ||
-      !args.condition.empty()) {
+      !args.condition.empty() || !args.flap.empty()) {
     throw UsageError(
-        "eval NAME --evaluation ID takes the design and condition from the evaluation: drop "
-        "--spec, --design, --point and --condition");
+        "eval NAME --evaluation ID takes the design, condition and flap input from the "
+        "evaluation: drop --spec, --design, --point, --condition and --flap");
   }
   app::StoredEvaluation stored =
       app::LoadStoredEvaluation(options.db_path, args.study, args.evaluation);
@@ -263,6 +275,12 @@ void SetupEval(CLI::App& command, GlobalOptions& options) {
   command.add_option("--plot", args->plot_dir,
                      "write hub-load histories and disk plots of angle of attack and inflow (SVG) "
                      "into this directory");
+  command
+      .add_option("--flap", args->flap,
+                  "prescribed flap input in degrees (Eq. 7.64), e.g. 2c=1.5,3s=-0.5 for every "
+                  "flap or outboard:4c=1 for one (by name or 1-based index); repeatable, later "
+                  "ones override; needs the spec's [flaps]")
+      ->allow_extra_args(false);
   command.add_flag("--json", args->json, "JSON output");
   command.callback([&options, args] { Run(options, *args); });
 }

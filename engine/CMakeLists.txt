@@ -26,7 +26,7 @@ rotorstudy_engine_area(rotor DEPS rotorstudy_engine_core nlohmann_json::nlohmann
   SUNDIALS::nvecserial)
 rotorstudy_engine_area(control DEPS rotorstudy_engine_rotor)
 rotorstudy_engine_area(problem DEPS rotorstudy_engine_core rotorstudy_engine_rotor
-  rotorstudy_engine_sbo nlohmann_json::nlohmann_json PkgConfig::TOMLPP Threads::Threads)
+  rotorstudy_engine_control rotorstudy_engine_sbo nlohmann_json::nlohmann_json PkgConfig::TOMLPP Threads::Threads)
 
 add_library(rotorstudy_engine INTERFACE)
 target_link_libraries(rotorstudy_engine INTERFACE rotorstudy_engine_core rotorstudy_engine_sbo

@@ -69,6 +69,7 @@ ResolvedStudy ResolveStudy(const StudySpec& spec) {
     case ProblemKind::kRotor: {
       RotorEvaluatorOptions options;
       options.structure.constraints = spec.structural_constraints;
+      options.flaps = spec.flaps;
       auto evaluator = std::make_unique<RotorEvaluator>(
           spec.configuration, rotor::ParseBaselineVariant(spec.variant), options);
       study.named_designs.emplace("baseline", evaluator->problem().configuration().Baseline());

@@ -88,6 +88,12 @@ StageResult StressStage(const RotorDesignContext& design, RotorEvaluationState& 
 // output. Always ends the pipeline.
 StageResult OutputStage(const RotorDesignContext& design, RotorEvaluationState& state);
 
+// The flap outputs (rotor_flap_outputs.cc): their specs, appended to RotorOutputSpecs(true),
+// and their values from the recorded revolution, appended by OutputStage when the model has
+// flaps, with the flap histories in the detail JSON.
+void AppendFlapOutputSpecs(std::vector<OutputSpec>* specs);
+void AddFlapOutputs(RotorEvaluationState& state);
+
 // Every stage in order.
 inline constexpr RotorEvaluationStage kRotorEvaluationStages[] = {
     StructureStage,     HoverStabilityStage, CheapConstraintGateStage,

@@ -30,11 +30,16 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 }  // namespace
 
 bool RotorEvaluatorOptions::IsValid(std::string* why) const {
-  return structure.IsValid(why) && aircraft.IsValid(why) && stability.IsValid(why) &&
-         stress.IsValid(why);
+  if (!(structure.IsValid(why) && aircraft.IsValid(why) && stability.IsValid(why) &&
+        stress.IsValid(why))) {
+    return false;
+  }
+  const std::string f = rotor::CheckFlapLayout(BladeFlaps(flaps, 1.0), 0.0);
+  if (why != nullptr && !f.empty()) *why = "flaps: " + f;
+  return f.empty();
 }
 
-std::vector<OutputSpec> RotorOutputSpecs() {
+std::vector<OutputSpec> RotorOutputSpecs(bool flaps) {
   std::vector<OutputSpec> specs = StructuralOutputSpecs();
   specs.push_back({"stability_margin", "-",
                    "hover stability: max over modes f1..t2 of Re(s)/Omega + 0.01 (Eq. 7.9, <= 0 "
@@ -96,6 +101,7 @@ std::vector<OutputSpec> RotorOutputSpecs() {
       {"wake_residual", "-",
        "RMS of Gamma_blade - Gamma_wake over the disk / Gamma_max after the last wake update"});
   specs.push_back({"f4z_ratio", "-", "f4z / max(f4x, f4y) of the converged solution"});
+  if (flaps) AppendFlapOutputSpecs(&specs);
   return specs;
 }
 
@@ -119,18 +125,21 @@ std::string RotorEvaluator::Identity() const {
     if (f.forward_flight) levels += " " + f.Canonical();
   }
   return fmt::format(
-      "rotor/{} [{}] cw={} cdf={} xfa={} zfa={} xfc={} zfc={} xt={} zt={} ct_stability={} "
-      "zeta_min={} margin_modes={} damping={} stability_model=({},{},{},{},{},{}) allowable={} "
-      "skip_infeasible={}{}",
-      kRotorModelVersion, structure_.Identity(), FormatExact(a.weight_coefficient),
-      FormatExact(a.fuselage_drag_coefficient), FormatExact(a.xfa), FormatExact(a.zfa),
-      FormatExact(a.xfc), FormatExact(a.zfc), FormatExact(a.tail_rotor_arm),
-      FormatExact(a.tail_rotor_height), FormatExact(s.thrust_coefficient),
-      FormatExact(s.min_damping), margin_modes, damping, FormatExact(s.model.lift_curve_slope),
-      FormatExact(s.model.profile_drag), FormatExact(s.model.root_cutout),
-      static_cast<int>(s.model.spacing), s.model.num_strips, static_cast<int>(s.aerodynamics),
-      FormatExact(options_.stress.allowable_pa), options_.skip_forward_flight_when_infeasible,
-      levels);
+             "rotor/{} [{}] cw={} cdf={} xfa={} zfa={} xfc={} zfc={} xt={} zt={} ct_stability={} "
+             "zeta_min={} margin_modes={} damping={} stability_model=({},{},{},{},{},{}) "
+             "allowable={} "
+             "skip_infeasible={}{}",
+             kRotorModelVersion, structure_.Identity(), FormatExact(a.weight_coefficient),
+             FormatExact(a.fuselage_drag_coefficient), FormatExact(a.xfa), FormatExact(a.zfa),
+             FormatExact(a.xfc), FormatExact(a.zfc), FormatExact(a.tail_rotor_arm),
+             FormatExact(a.tail_rotor_height), FormatExact(s.thrust_coefficient),
+             FormatExact(s.min_damping), margin_modes, damping,
+             FormatExact(s.model.lift_curve_slope), FormatExact(s.model.profile_drag),
+             FormatExact(s.model.root_cutout), static_cast<int>(s.model.spacing),
+             s.model.num_strips, static_cast<int>(s.aerodynamics),
+             FormatExact(options_.stress.allowable_pa),
+             options_.skip_forward_flight_when_infeasible, levels) +
+         FlapIdentity(options_.flaps);
 }
 
 const DesignSpace& RotorEvaluator::Space() const { return problem().configuration().space(); }
@@ -165,7 +174,9 @@ std::vector<double> RotorEvaluator::CheapConstraintValuesOf(const DesignVector& 
   return structure_.CheapConstraintValuesOf(x, names);
 }
 
-std::vector<OutputSpec> RotorEvaluator::Outputs() const { return RotorOutputSpecs(); }
+std::vector<OutputSpec> RotorEvaluator::Outputs() const {
+  return RotorOutputSpecs(options_.flaps.present());
+}
 
 // The pipeline (rotor_evaluation_stages.h): the condition and fidelity are checked first (they
 // throw InputError), then the per-design context is built once and the stages run in order

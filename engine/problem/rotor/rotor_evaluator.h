@@ -21,6 +21,7 @@
 
 #include "engine/core/evaluator.h"
 #include "engine/problem/rotor/rotor_fidelity.h"
+#include "engine/problem/rotor/rotor_flaps.h"
 #include "engine/problem/rotor/structure_evaluator.h"
 #include "engine/rotor/aeroelastic/aeroelastic_model.h"
 #include "engine/rotor/response/forward_flight.h"
@@ -37,12 +38,16 @@ struct RotorEvaluatorOptions {
   rotor::StressOptions stress;             // σY/1.5
   // Skip the forward flight for designs that violate a cheap constraint (seed L6247–6250).
   bool skip_forward_flight_when_infeasible = true;
+  // Trailing-edge flaps with their prescribed input ([flaps], rotor_flaps.h); none by default.
+  // Only when present they enter the identity and add the flap outputs.
+  RotorFlapSpec flaps;
   bool IsValid(std::string* why) const;
 };
 
 // Names, units and descriptions of every output, in order: StructuralOutputSpecs(), then the
-// hover-stability outputs, then the forward-flight outputs (absent when skipped).
-std::vector<OutputSpec> RotorOutputSpecs();
+// hover-stability outputs, then the forward-flight outputs (absent when skipped), then — with
+// flaps — the flap outputs.
+std::vector<OutputSpec> RotorOutputSpecs(bool flaps = false);
 
 class RotorEvaluator : public Evaluator {
  public:

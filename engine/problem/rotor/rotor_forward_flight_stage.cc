@@ -15,8 +15,10 @@ StageResult ForwardFlightStage(const RotorDesignContext& design, RotorEvaluation
   if (state.Cancelled()) return EvaluationResult::Failed("cancelled");
   const rotor::RotorParameters& rotor = state.problem->configuration().rotor();
   const RotorFidelity& fid = state.fidelity;
+  rotor::AeroelasticOptions model_options = fid.model;
+  model_options.flaps = BladeFlaps(state.options->flaps, rotor.reference_mass_kg_m);
   const rotor::BladeAeroelasticModel& model = state.model.emplace(
-      design.structure.analysis, rotor.chord_m, fid.model, design.reference_axis_offset);
+      design.structure.analysis, rotor.chord_m, model_options, design.reference_axis_offset);
   state.forward_flight =
       rotor::SolveForwardFlight(model, rotor.num_blades, rotor.reference_mass_kg_m, state.flight,
                                 state.options->aircraft, fid.flight, state.cancel);

@@ -137,6 +137,7 @@ nlohmann::json StressDetail(const RotorEvaluationState& state) {
 
 StageResult OutputStage(const RotorDesignContext&, RotorEvaluationState& state) {
   AddScalarOutputs(state);
+  if (state.model->num_flaps() > 0) AddFlapOutputs(state);
   for (const auto& [name, value] : state.outputs) {
     if (!std::isfinite(value)) {
       return state.FailedWithDetail(fmt::format("output {} is not finite", name));

@@ -342,6 +342,60 @@ void ReadEgo(const SpecReader& reader, const toml::table& ego, EgoSpec* out) {
   }
 }
 
+// [flaps]: a layout of the seed, then overrides (rotor_flaps.h).
+void ReadFlaps(SpecReader& reader, const toml::table& table, RotorFlapSpec* out) {
+  const std::string p = "flaps.";
+  reader.CheckKeys(table, p,
+                   {"layout", "chord_fraction", "span", "centre", "mass_fraction", "input"});
+  const std::string layout = reader.String(table, p, "layout", true);
+  try {
+    *out = FlapLayout(layout);
+  } catch (const InputError& e) {
+    reader.Fail(table.get("layout"), p + "layout", e.what());
+  }
+  for (RotorFlapSpec::Flap& f : out->flaps) {
+    f.chord_fraction = reader.Number(table, p, "chord_fraction", false, f.chord_fraction);
+    f.span = reader.Number(table, p, "span", false, f.span);
+    f.mass_fraction = reader.Number(table, p, "mass_fraction", false, f.mass_fraction);
+  }
+  if (const toml::node* centre = table.get("centre")) {
+    std::vector<double> values;
+    if (const toml::array* array = centre->as_array()) {
+      for (const auto& item : *array) {
+        if (!item.is_number()) reader.Fail(&item, p + "centre", "must be numbers (r/R)");
+        values.push_back(item.value<double>().value());
+      }
+    } else if (centre->is_number()) {
+      values.push_back(centre->value<double>().value());
+    }
+    if (values.size() != out->flaps.size()) {
+      reader.Fail(centre, p + "centre",
+                  fmt::format("needs {} value{} (r/R), one per flap of layout \"{}\"",
+                              out->flaps.size(), out->flaps.size() == 1 ? "" : "s", layout));
+    }
+    for (std::size_t k = 0; k < values.size(); ++k) out->flaps[k].centre = values[k];
+  }
+  std::string why = rotor::CheckFlapLayout(BladeFlaps(*out, 1.0), 0.0);
+  if (!why.empty()) reader.Fail(&table, "flaps", why);
+  if (const toml::node* input = table.get("input")) {
+    std::vector<std::string> parts;
+    if (input->is_string()) {
+      parts.push_back(std::string(input->value<std::string>().value()));
+    } else if (input->is_array()) {
+      parts = reader.Strings(table, p, "input");
+    } else {
+      reader.Fail(input, p + "input", "must be a string or a list of strings (\"2c=1.5,3s=-0.5\")");
+    }
+    for (const std::string& part : parts) {
+      try {
+        ApplyFlapInput(part, out);
+      } catch (const InputError& e) {
+        reader.Fail(input, p + "input", e.what());
+      }
+    }
+  }
+}
+
 }  // namespace
 
 const char* ProblemKindName(ProblemKind kind) {
@@ -384,7 +438,7 @@ StudySpec ParseStudySpec(std::string_view text, const std::string& source,
   }
   reader.CheckKeys(root, "",
                    {"study", "problem", "design_variables", "outputs", "conditions", "designs",
-                    "constraints", "queue", "ego"});
+                    "constraints", "queue", "ego", "flaps"});
   StudySpec spec;
   spec.source = source;
   spec.text = std::string(text);
@@ -549,6 +603,13 @@ StudySpec ParseStudySpec(std::string_view text, const std::string& source,
                       spec.structural_constraints.resonance_clearance_per_rev);
     std::string why;
     if (!spec.structural_constraints.IsValid(&why)) reader.Fail(constraints, "constraints", why);
+  }
+
+  if (const toml::table* flaps = reader.Table(root, "flaps", false)) {
+    if (spec.kind != ProblemKind::kRotor) {
+      reader.Fail(flaps, "flaps", "the [flaps] section applies to rotor studies");
+    }
+    ReadFlaps(reader, *flaps, &spec.flaps);
   }
 
   FoldedNames column_names;  // variables and outputs share the views' columns

@@ -12,6 +12,7 @@
 #include "engine/core/condition.h"
 #include "engine/core/design_space.h"
 #include "engine/core/evaluation.h"
+#include "engine/problem/rotor/rotor_flaps.h"
 #include "engine/problem/rotor/structural_constraints.h"
 #include "engine/sbo/doe/olh.h"
 
@@ -92,6 +93,10 @@ struct StudySpec {
   // [constraints] stress = true makes margin_stress (Eqs. 7.10–7.12) a constraint; off by default
   // because the calibrated baseline itself exceeds σY/1.5 at the root (docs/physics.md §4).
   bool stress_constraint = false;
+  // [flaps] layout = "dual-servo" | "plain", then any of chord_fraction, span, mass_fraction
+  // (every flap), centre (a number, or one per flap), input ("2c=1.5" or "outboard:4c=1", a
+  // string or a list of them, as `eval --flap`). Absent: no flaps (docs/spec.md).
+  RotorFlapSpec flaps;
 
   std::vector<DesignVariable> variables;  // declared ones (command); empty = the evaluator's
   std::vector<OutputSpec> outputs;        // declared ones (command); empty = the evaluator's

@@ -68,8 +68,8 @@ bool JonesRfaOptions::IsValid(std::string* why) const {
     msg << "JonesRfaOptions.lift_curve_slope = " << lift_curve_slope << " must be finite and > 0";
   } else if (!(max_mach >= 0.0 && max_mach < 1.0)) {
     msg << "JonesRfaOptions.max_mach = " << max_mach << " must lie in [0, 1)";
-  } else if (plain_flap && !(flap_hinge > -1.0 && flap_hinge < 1.0)) {
-    msg << "JonesRfaOptions.flap_hinge = " << flap_hinge << " must lie in (-1, 1) semichords";
+  } else if (plain_flap && !(flap_hinge > -1.0 && flap_hinge <= 1.0)) {
+    msg << "JonesRfaOptions.flap_hinge = " << flap_hinge << " must lie in (-1, 1] semichords";
   }
   const std::string m = msg.str();
   if (why != nullptr) *why = m;

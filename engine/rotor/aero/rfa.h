@@ -68,8 +68,8 @@ struct JonesRfaOptions {
   RfaLagSet lag_set = RfaLagSet::kJones1940;
   // Include the plain-flap inputs D0, D1 and the hinge-moment output (seed Eqs. 4.15–4.16, 4.55).
   bool plain_flap = false;
-  // Flap hinge position c in semichords aft of mid-chord, −1 < c < 1 (0.6 = hinge at 0.8 chord,
-  // PHYSICS.md §3 item 8).
+  // Flap hinge position c in semichords aft of mid-chord, −1 < c <= 1 (0.6 = hinge at 0.8 chord,
+  // PHYSICS.md §3 item 8; c = 1 is a flap of zero chord, whose columns vanish).
   double flap_hinge = 0.6;
 
   bool IsValid(std::string* why) const;

@@ -120,7 +120,8 @@ void StripAerodynamics::Evaluate(const StripMotion& motion, const StallSwitch& s
   double hinge = 0.0;
   double alpha_eff = StallAngleDeg(m);
   if (section_.flapped) {
-    hinge = 2.0 * rho * b * b * (u * parts.static_and_lag[2] + b * parts.rate[2]);
+    // Reverse flow zeroes the hinge moment with the lift and moment (R_LM, Eq. 4.48).
+    hinge = 2.0 * rho * b * b * (u * parts.static_and_lag[2] + b * parts.rate[2]) * r_lm;
     drag_coefficient += options_.flap_drag_per_degree * std::abs(m.flap) * kRadToDeg;  // Eq. 4.56
   }
   if (num_onera_states_ > 0) {
@@ -214,7 +215,7 @@ void StripAerodynamics::AccelerationSensitivity(const StripMotion& m, const Stal
     out->loads[0][k] = dl;
     out->loads[1][k] = dm + d * std::cos(alpha_a) * dl;
     out->loads[2][k] = 0.0;
-    out->loads[3][k] = section_.flapped ? 2.0 * rho * b * b * b * rate[2] : 0.0;
+    out->loads[3][k] = section_.flapped ? 2.0 * rho * b * b * b * rate[2] * r_lm : 0.0;
     out->loads[4][k] = std::sin(alpha_a) * dl;
     out->loads[5][k] = std::cos(alpha_a) * dl;
     if (num_rfa_states_ > 0) {

@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -118,6 +119,11 @@ bool AeroelasticOptions::IsValid(std::string* why) const {
                     lift_curve_slope);
   } else if (!strip.IsValid(&sub)) {
     m = "AeroelasticOptions: " + sub;
+  } else if (!(sub = CheckFlapLayout(flaps, root_cutout)).empty()) {
+    m = "AeroelasticOptions.flaps: " + sub;
+  } else if (std::any_of(strip_breaks.begin(), strip_breaks.end(),
+                         [&](double b) { return !(b > root_cutout && b < 1.0); })) {
+    m = fmt::format("AeroelasticOptions.strip_breaks must lie in ({}, 1) (r/R)", root_cutout);
   } else {
     for (const auto& [name, ratio] : modal_damping) {
       if (!(ratio >= 0.0 && ratio < 1.0)) {
@@ -248,6 +254,22 @@ BladeAeroelasticModel::BladeAeroelasticModel(const BladeAnalysis& blade, double 
         options_.spacing == StripSpacing::kUniform ? t : std::sin(0.5 * std::numbers::pi * t);
     bounds[k] = r0 + (radius_ - r0) * f;
   }
+  // Flap edges and extra breaks become strip boundaries, so that a strip is flapped or not.
+  std::vector<double> breaks = options_.strip_breaks;
+  for (const TrailingEdgeFlap& flap : options_.flaps) {
+    breaks.push_back(flap.inner());
+    breaks.push_back(flap.outer());
+  }
+  if (!breaks.empty()) {
+    for (double b : breaks) {
+      if (b * radius_ > r0 && b * radius_ < radius_) bounds.push_back(b * radius_);
+    }
+    std::sort(bounds.begin(), bounds.end());
+    bounds.erase(std::unique(bounds.begin(), bounds.end(),
+                             [&](double a, double b) { return b - a < 1e-9 * radius_; }),
+                 bounds.end());
+  }
+  const int num_strips = static_cast<int>(bounds.size()) - 1;
   JonesRfaOptions rfa;
   rfa.lift_curve_slope = options_.lift_curve_slope;
   rfa.prandtl_glauert = options_.prandtl_glauert;
@@ -263,7 +285,7 @@ BladeAeroelasticModel::BladeAeroelasticModel(const BladeAnalysis& blade, double 
   sa.speed_of_sound = options_.speed_of_sound;
   sa.onera = options_.onera;
   int offset = 2 * n_;
-  for (int i = 0; i < ns; ++i) {
+  for (int i = 0; i < num_strips; ++i) {
     AeroStrip st;
     st.r_lower_m = bounds[i];
     st.r_upper_m = bounds[i + 1];
@@ -275,7 +297,37 @@ BladeAeroelasticModel::BladeAeroelasticModel(const BladeAnalysis& blade, double 
     StripSection section;
     section.semichord = 0.5 * chord_;
     section.reference_axis_aft_of_quarter_chord = ref_axis ? ref_axis(s) : 0.0;
-    aero_.emplace_back(section, rfa_model, sa);
+    for (std::size_t k = 0; k < options_.flaps.size(); ++k) {
+      const TrailingEdgeFlap& flap = options_.flaps[k];
+      const double r = st.r_m / radius_;
+      if (r > flap.inner() && r < flap.outer()) st.flap = static_cast<int>(k);
+    }
+    if (st.flap < 0) {
+      aero_.emplace_back(section, rfa_model, sa);
+    } else {
+      // Theodorsen–Garrick plain-flap columns (NACA Rep. 496) on the strip's chord: the blade
+      // chord for a plain flap, the chord extended by the servo flap behind the trailing edge
+      // (PHYSICS.md §2.5 [REC]); hinge c = 1 − 2 c_f / c in semichords aft of mid-chord.
+      const TrailingEdgeFlap& flap = options_.flaps[st.flap];
+      const double cf = flap.chord_fraction * chord_;
+      const bool servo = flap.kind == FlapKind::kServo;
+      const double strip_chord = servo ? chord_ + cf : chord_;
+      const double d = section.reference_axis_aft_of_quarter_chord;
+      section.semichord = 0.5 * strip_chord;
+      section.reference_axis_aft_of_quarter_chord = d - 0.25 * (strip_chord - chord_);
+      section.flapped = true;
+      JonesRfaOptions flap_rfa = rfa;
+      flap_rfa.plain_flap = true;
+      flap_rfa.flap_hinge = 1.0 - 2.0 * cf / strip_chord;
+      aero_.emplace_back(section, RfaModel::JonesTheodorsen(flap_rfa), sa);
+      // Hinge: at (1 − c_f/c_b) c_b (plain) or the trailing edge (servo) from the leading edge;
+      // the elastic axis lies at c_b/4 + d. Inertia about the c.g.: c_f²/12 radius of gyration
+      // squared (a uniform plate; the seed gives only the mass, PHYSICS.md §3 item 22).
+      st.flap_hinge_aft_m = strip_chord - cf - (0.25 * chord_ + d);
+      st.flap_cg_aft_of_hinge_m = flap.cg_fraction * cf;
+      st.flap_mass_kg_m = flap.mass_kg_m;
+      st.flap_inertia_kg_m = flap.mass_kg_m * cf * cf / 12.0;
+    }
     st.state_offset = offset;
     st.num_states = aero_.back().StateSize();
     offset += st.num_states;
@@ -287,10 +339,11 @@ BladeAeroelasticModel::BladeAeroelasticModel(const BladeAnalysis& blade, double 
   state_size_ = offset;
   tip_phi_ = mm.FieldShapes(1.0);
   for (double x : mm.node_x) node_phi_.push_back(mm.FieldShapes(x / length_));
-  scratch_.resize(ns);
+  scratch_.resize(num_strips);
   for (auto& sc : scratch_) {
     sc.accel_map.setZero(3, n_);
     sc.force_map.setZero(n_, 3);
+    sc.flap_map.setZero(3, n_);
   }
 }
 
@@ -311,6 +364,7 @@ BladeSnapshot BladeAeroelasticModel::MakeSnapshot() const {
   s.tip_deflection.setZero();
   s.strips.resize(strips_.size());
   s.section_loads.resize(node_phi_.size());
+  s.flaps.resize(options_.flaps.size());
   return s;
 }
 
@@ -401,6 +455,13 @@ void BladeAeroelasticModel::StripKinematics(const Frame& fr, int i, double psi,
   m.pitch_rate = theta_dot;
   m.pitch_accel = fr.theta_ddot;
   m.flap = m.flap_rate = m.flap_accel = 0.0;
+  if (st.flap >= 0) {
+    // Prescribed input of seed Eq. 7.64, d/dt = Ω d/dψ.
+    const FlapHarmonics& input = options_.flaps[st.flap].input;
+    m.flap = input.Deflection(psi);
+    m.flap_rate = omega_ * input.Rate(psi);
+    m.flap_accel = omega_ * omega_ * input.Accel(psi);
+  }
   m.in_reverse_flow = InReverseFlow(st.x_m, psi, mu, radius_, e1_);
   // ∂(U̇T, U̇P, θ̈)/∂ÿ: d̈ enters U̇' through Tde·[Φu; Φv; Φw].
   for (int j = 0; j < n_; ++j) {
@@ -418,6 +479,51 @@ void BladeAeroelasticModel::StripKinematics(const Frame& fr, int i, double psi,
     sc.force_map(j, 2) =
         st.width_m * (t[6] * phi(kFieldU, j) + t[7] * phi(kFieldV, j) + t[8] * phi(kFieldW, j));
   }
+  if (st.flap >= 0) FlapKinematics(fr, i, v, v_dot_known, fd);
+}
+
+// The flap as a rigid body hinged to the section (seed §3.5: its inertial loads as external
+// work): c.g. at ρ = Tdeᵀ(0, −X_H − x_g cos δ, −x_g sin δ) from the elastic axis, acceleration
+// a_ea + ω̇_s×ρ + ω_s×(ω_s×ρ) + 2ω_s×ρ̇ + ρ̈ with ω_s = ω_B + φ̇ e_x (as RootLoads does for the
+// blade's own mass), ρ̇, ρ̈ the motion relative to the section from δ(t).
+void BladeAeroelasticModel::FlapKinematics(const Frame& fr, int i, const Vec3& v,
+                                           const Vec3& v_dot_known, const FieldVector& fd) const {
+  const AeroStrip& st = strips_[i];
+  StripScratch& sc = scratch_[i];
+  const StripMotion& m = sc.motion;
+  const double xg = st.flap_cg_aft_of_hinge_m;
+  const double cd = std::cos(m.flap), sd = std::sin(m.flap);
+  const double rate = m.flap_rate, acc = m.flap_accel;
+  const double* t = sc.tde;
+  const Vec3 rho = ApplyTransposed(t, Vec3(0.0, -(st.flap_hinge_aft_m + xg * cd), -xg * sd));
+  const Vec3 rho_dot = ApplyTransposed(t, Vec3(0.0, xg * sd * rate, -xg * cd * rate));
+  const Vec3 rho_ddot = ApplyTransposed(
+      t, Vec3(0.0, xg * (sd * acc + cd * rate * rate), xg * (-cd * acc + sd * rate * rate)));
+  const Vec3 ex = Vec3::UnitX();
+  const Vec3 ws = fr.omega_full + fd(kFieldPhi) * ex;
+  const Vec3 ws_dot = fr.alpha_full + fd(kFieldPhi) * fr.omega_full.cross(ex);
+  const Vec3 a_ea = v_dot_known + fr.omega_full.cross(v);
+  sc.flap_rho = rho;
+  sc.flap_rho_hinge = ApplyTransposed(t, Vec3(0.0, -st.flap_hinge_aft_m, 0.0));
+  sc.flap_accel_known =
+      a_ea + ws_dot.cross(rho) + ws.cross(ws.cross(rho)) + 2.0 * ws.cross(rho_dot) + rho_ddot;
+  sc.flap_rot_accel_known = ws_dot.x() + acc;
+  // ∂a_cg/∂ÿ_j = Φd_j + Θ_j × ρ with Θ_j = (Φφ, −Φw', Φv'): the virtual displacement of the
+  // c.g. (the same map gives the generalised force, so the added mass is symmetric).
+  const ModeFields& phi = strip_data_[i].phi;
+  for (int j = 0; j < n_; ++j) {
+    const Vec3 theta(phi(kFieldPhi, j), -phi(kFieldWx, j), phi(kFieldVx, j));
+    sc.flap_map.col(j) = Vec3(phi(kFieldU, j), phi(kFieldV, j), phi(kFieldW, j)) + theta.cross(rho);
+  }
+}
+
+void BladeAeroelasticModel::FlapInertialLoad(int i, const ModalVector& yddot, Vec3* force,
+                                             double* moment_x) const {
+  const AeroStrip& st = strips_[i];
+  const StripScratch& sc = scratch_[i];
+  const ModeFields& phi = strip_data_[i].phi;
+  *force = -st.flap_mass_kg_m * (sc.flap_accel_known + sc.flap_map * yddot);
+  *moment_x = -st.flap_inertia_kg_m * (sc.flap_rot_accel_known + phi.row(kFieldPhi) * yddot);
 }
 
 void BladeAeroelasticModel::Core(double psi, const double* state, const BladeControls& controls,
@@ -514,6 +620,18 @@ void BladeAeroelasticModel::Core(double psi, const double* state, const BladeCon
       const Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxModes> sa = s * sc.accel_map;
       m_tot.noalias() -= sc.force_map * sa;
     }
+    if (st.flap >= 0 && (st.flap_mass_kg_m > 0.0 || st.flap_inertia_kg_m > 0.0)) {
+      // Flap inertial loads F = −m_f a_cg at the c.g. and −I_f (ω̇_x + δ̈) about x, by virtual
+      // work; their ÿ part is added mass.
+      const ModeFields& phi = strip_data_[i].phi;
+      const double dx = st.width_m;
+      q.noalias() -= dx * st.flap_mass_kg_m * (sc.flap_map.transpose() * sc.flap_accel_known);
+      q.noalias() -=
+          dx * st.flap_inertia_kg_m * sc.flap_rot_accel_known * phi.row(kFieldPhi).transpose();
+      m_tot.noalias() += dx * st.flap_mass_kg_m * (sc.flap_map.transpose() * sc.flap_map);
+      m_tot.noalias() +=
+          dx * st.flap_inertia_kg_m * (phi.row(kFieldPhi).transpose() * phi.row(kFieldPhi));
+    }
   }
   ModalVector rhs = q - g_s;
   for (int j = 0; j < n_; ++j) {
@@ -572,6 +690,7 @@ void BladeAeroelasticModel::Evaluate(double psi, const double* state, const Blad
   snapshot->tip_deflection = Vec3(tip(kFieldU), tip(kFieldV), tip(kFieldW));
   snapshot->tip_twist_rad = tip(kFieldPhi);
   if (snapshot->strips.size() != strips_.size()) snapshot->strips.resize(strips_.size());
+  FlapSamples(yddot, snapshot);
   for (std::size_t i = 0; i < strips_.size(); ++i) {
     const StripScratch& sc = scratch_[i];
     StripSample& o = snapshot->strips[i];
@@ -595,6 +714,39 @@ void BladeAeroelasticModel::Evaluate(double psi, const double* state, const Blad
                     (sa.options().onera.negative_stall && o.alpha_eff_deg <= -a_cr);
     }
   }
+}
+
+// Per flap: the aerodynamic hinge moment (Eq. 4.55 plus its apparent-mass part) and the moment
+// of the flap's d'Alembert loads about the hinge axis (the deformed x' axis through the hinge),
+// balanced by the actuator: M_act = −(H_aero + H_inertia); power M_act·δ̇.
+void BladeAeroelasticModel::FlapSamples(const ModalVector& yddot, BladeSnapshot* out) const {
+  out->flaps.assign(options_.flaps.size(), FlapSample{});
+  for (std::size_t i = 0; i < strips_.size(); ++i) {
+    const AeroStrip& st = strips_[i];
+    if (st.flap < 0) continue;
+    const StripScratch& sc = scratch_[i];
+    FlapSample& f = out->flaps[st.flap];
+    f.deflection_rad = sc.motion.flap;
+    f.rate_rad_s = sc.motion.flap_rate;
+    double aero = sc.loads.hinge_moment;
+    if (options_.apparent_mass) {
+      const Vec3 acc = sc.accel_map * yddot;
+      for (int c = 0; c < 3; ++c) aero += sc.sens.loads[3][c] * acc(c);
+    }
+    double inertia = 0.0;
+    if (st.flap_mass_kg_m > 0.0 || st.flap_inertia_kg_m > 0.0) {
+      Vec3 force;
+      double moment_x = 0.0;
+      FlapInertialLoad(static_cast<int>(i), yddot, &force, &moment_x);
+      const Vec3 axis(sc.tde[0], sc.tde[1], sc.tde[2]);
+      // The flap's d'Alembert loads (−m_f a_cg, −I_f α) are the inertial loads it passes on.
+      inertia = axis.dot((sc.flap_rho - sc.flap_rho_hinge).cross(force)) + moment_x;
+    }
+    const double dx = st.width_m;
+    f.aero_hinge_moment_nm += dx * aero;
+    f.actuator_moment_nm -= dx * (aero + inertia);
+  }
+  for (FlapSample& f : out->flaps) f.actuator_power_w = f.actuator_moment_nm * f.rate_rad_s;
 }
 
 void BladeAeroelasticModel::RootLoads(const Frame& fr, const ModalVector& y,
@@ -664,6 +816,20 @@ void BladeAeroelasticModel::RootLoads(const Frame& fr, const ModalVector& y,
     fi += gd.weight * force;
     mi += gd.weight * (pos.cross(force) + moment);
     add_outboard(gd.x, pos, gd.weight * force, gd.weight * moment);
+  }
+  // The flaps' inertial loads, at their c.g.
+  for (std::size_t i = 0; i < strips_.size(); ++i) {
+    const AeroStrip& st = strips_[i];
+    if (st.flap < 0 || (st.flap_mass_kg_m == 0.0 && st.flap_inertia_kg_m == 0.0)) continue;
+    Vec3 force;
+    double moment_x = 0.0;
+    FlapInertialLoad(static_cast<int>(i), yddot, &force, &moment_x);
+    const Vec3 pos = scratch_[i].position + scratch_[i].flap_rho;
+    const Vec3 f = st.width_m * force;
+    const Vec3 m = st.width_m * moment_x * ex;
+    fi += f;
+    mi += pos.cross(f) + m;
+    add_outboard(st.x_m, pos, f, m);
   }
   out->root_aero.force = fr.tbr.transpose() * fa;
   out->root_aero.moment = fr.tbr.transpose() * ma;

@@ -15,6 +15,7 @@
 
 #include "engine/rotor/aero/strip_aero.h"
 #include "engine/rotor/aeroelastic/inflow_model.h"
+#include "engine/rotor/aeroelastic/trailing_edge_flap.h"
 #include "engine/rotor/hub_loads/hub_loads.h"
 #include "engine/rotor/structure/blade_analysis.h"
 
@@ -79,6 +80,12 @@ struct AeroelasticOptions {
   bool pitch_inertia = true;
   // Noncirculatory acceleration terms (apparent mass, seed Eqs. 6.11–6.13); false drops them.
   bool apparent_mass = true;
+  // Trailing-edge flaps with their prescribed input (trailing_edge_flap.h). Their span edges
+  // become strip boundaries; flapped strips get the flap columns, Eq. 4.56 drag, no ONERA states
+  // (seed L1664–1669) and the flap's inertial loads (seed §3.5). Empty: no flaps.
+  std::vector<TrailingEdgeFlap> flaps;
+  // Extra strip boundaries (r/R, strictly inside the aerodynamic span) added to the spacing.
+  std::vector<double> strip_breaks;
 
   bool IsValid(std::string* why) const;
 };
@@ -93,6 +100,25 @@ struct AeroStrip {
   double twist_rad = 0.0;  // pretwist β at the strip
   int state_offset = 0;    // index of the strip's first aerodynamic state in the full state
   int num_states = 0;
+  int flap = -1;  // index into AeroelasticOptions::flaps of the flap on this strip, -1: none
+  // Flapped strips: hinge aft of the elastic axis, flap c.g. aft of the hinge [m], flap mass
+  // [kg/m] and its moment of inertia about its c.g. [kg m²/m].
+  double flap_hinge_aft_m = 0.0;
+  double flap_cg_aft_of_hinge_m = 0.0;
+  double flap_mass_kg_m = 0.0;
+  double flap_inertia_kg_m = 0.0;
+};
+
+// One flap at one instant (BladeSnapshot::flaps), summed over the flap's strips.
+struct FlapSample {
+  double deflection_rad = 0.0;  // δ, trailing edge down positive
+  double rate_rad_s = 0.0;      // dδ/dt
+  // Moment about the hinge that the actuator applies to the flap, trailing edge down positive,
+  // balancing the aerodynamic hinge moment (Eq. 4.55 with its apparent mass) and the flap's
+  // inertial moment [N m].
+  double actuator_moment_nm = 0.0;
+  double aero_hinge_moment_nm = 0.0;  // aerodynamic part alone [N m]
+  double actuator_power_w = 0.0;      // actuator_moment_nm · dδ/dt [W]
 };
 
 // Per-strip values at one instant, for histories and the disk plots.
@@ -127,6 +153,7 @@ struct BladeSnapshot {
   Eigen::Vector3d tip_deflection;   // (u, v, w) at the tip in B [m]
   double tip_twist_rad = 0.0;       // elastic twist φ at the tip
   std::vector<StripSample> strips;  // num_strips entries
+  std::vector<FlapSample> flaps;    // one per flap (AeroelasticOptions::flaps)
 };
 
 class BladeAeroelasticModel {
@@ -155,6 +182,12 @@ class BladeAeroelasticModel {
   double chord() const { return chord_; }
   bool IsFrozen(int mode) const { return frozen_[mode]; }
   int ModeIndex(const std::string& name) const;  // -1 when absent
+
+  // The flaps and their current input (AeroelasticOptions::flaps; SetFlapInput changes the
+  // input, e.g. between the periodic re-solves of a controller).
+  int num_flaps() const { return static_cast<int>(options_.flaps.size()); }
+  const TrailingEdgeFlap& flap(int k) const { return options_.flaps[k]; }
+  void SetFlapInput(int k, const FlapHarmonics& input) { options_.flaps[k].input = input; }
 
   // Stall switches all attached, one per strip.
   std::vector<StallSwitch> AttachedSwitches() const;
@@ -201,6 +234,14 @@ class BladeAeroelasticModel {
     double inflow_ratio = 0.0;
     StripLoads loads;
     StripAccelerationSensitivity sens;
+    // Flapped strips with inertia: the flap c.g. and hinge relative to the elastic axis (B), the
+    // c.g. acceleration without the ÿ terms, its map from ÿ, and the flap's absolute rotational
+    // acceleration about x without the ÿ terms.
+    Eigen::Vector3d flap_rho = Eigen::Vector3d::Zero();
+    Eigen::Vector3d flap_rho_hinge = Eigen::Vector3d::Zero();
+    Eigen::Vector3d flap_accel_known = Eigen::Vector3d::Zero();
+    Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxModes> flap_map;
+    double flap_rot_accel_known = 0.0;
   };
 
   void MakeFrame(double psi, const BladeControls& controls, Frame* fr) const;
@@ -212,6 +253,13 @@ class BladeAeroelasticModel {
             ModalVector* yddot, Frame* frame) const;
   void RootLoads(const Frame& fr, const ModalVector& y, const ModalVector& ydot,
                  const ModalVector& yddot, BladeSnapshot* out) const;
+  void FlapSamples(const ModalVector& yddot, BladeSnapshot* out) const;
+  // Flap c.g. kinematics of flapped strip i (after StripKinematics filled its motion).
+  void FlapKinematics(const Frame& fr, int i, const Eigen::Vector3d& v,
+                      const Eigen::Vector3d& v_dot_known, const FieldVector& fd) const;
+  // Inertial force on the blade at the flap c.g. and moment about x (per unit span) for ÿ.
+  void FlapInertialLoad(int i, const ModalVector& yddot, Eigen::Vector3d* force,
+                        double* moment_x) const;
 
   BladeAnalysis blade_;
   AeroelasticOptions options_;

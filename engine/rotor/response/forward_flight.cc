@@ -207,6 +207,7 @@ Solver::Evaluation Solver::Revolution(const Eigen::VectorXd& z, double step_deg,
     r.root_loads.clear();
     r.tip_deflection.clear();
     r.tip_twist.clear();
+    r.flaps.clear();
     r.record_psi.clear();
     r.record_y.clear();
     r.record_pitch.clear();
@@ -233,6 +234,7 @@ Solver::Evaluation Solver::Revolution(const Eigen::VectorXd& z, double step_deg,
       r.root_loads.push_back(snap.root);
       r.tip_deflection.push_back(snap.tip_deflection);
       r.tip_twist.push_back(snap.tip_twist_rad);
+      if (!snap.flaps.empty()) r.flaps.push_back(snap.flaps);
       if (s % record_every == 0) {
         r.record_psi.push_back(psi);
         r.record_y.emplace_back(x, x + n);

@@ -158,6 +158,9 @@ struct ForwardFlightResult {
   std::vector<HubLoads> hub_loads;
   std::vector<Eigen::Vector3d> tip_deflection;
   std::vector<double> tip_twist;
+  // Per step, one sample per flap (empty without flaps).
+  std::vector<std::vector<FlapSample>> flaps;
+
   VibratoryHubLoads vibratory;     // Nb/rev, N and N·m
   VibratoryHubLoads vibratory_nd;  // by m0Ω²R², m0Ω²R³
   double j_v = 0.0;                // Eq. 7.1, K_S = K_M = 1

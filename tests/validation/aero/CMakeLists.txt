@@ -2,3 +2,4 @@ rotorstudy_test(validation_theodorsen_rfa SOURCES theodorsen_rfa_test.cc LIBS ro
 rotorstudy_test(validation_onera_stall SOURCES onera_stall_test.cc LIBS rotorstudy_engine_rotor LABELS fast)
 rotorstudy_test(validation_strip_aero SOURCES strip_aero_test.cc LIBS rotorstudy_engine_rotor LABELS fast)
 rotorstudy_test(validation_inflow SOURCES inflow_test.cc LIBS rotorstudy_engine_rotor LABELS fast)
+rotorstudy_test(validation_flap_aero SOURCES flap_aero_test.cc LIBS rotorstudy_engine_rotor LABELS fast)

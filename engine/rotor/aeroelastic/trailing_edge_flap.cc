@@ -1,0 +1,116 @@
+// Trailing-edge flap layouts and their prescribed input; see trailing_edge_flap.h.
+#include "engine/rotor/aeroelastic/trailing_edge_flap.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace rotorstudy::rotor {
+
+const char* ToString(FlapKind kind) { return kind == FlapKind::kServo ? "servo" : "plain"; }
+
+double FlapHarmonics::Deflection(double psi) const {
+  double d = 0.0;
+  for (int n = kFirst; n <= kLast; ++n) {
+    const int k = 2 * (n - kFirst);
+    d += amplitude_rad[k] * std::cos(n * psi) + amplitude_rad[k + 1] * std::sin(n * psi);
+  }
+  return d;
+}
+
+double FlapHarmonics::Rate(double psi) const {
+  double d = 0.0;
+  for (int n = kFirst; n <= kLast; ++n) {
+    const int k = 2 * (n - kFirst);
+    d += n * (-amplitude_rad[k] * std::sin(n * psi) + amplitude_rad[k + 1] * std::cos(n * psi));
+  }
+  return d;
+}
+
+double FlapHarmonics::Accel(double psi) const {
+  double d = 0.0;
+  for (int n = kFirst; n <= kLast; ++n) {
+    const int k = 2 * (n - kFirst);
+    d -= n * n * (amplitude_rad[k] * std::cos(n * psi) + amplitude_rad[k + 1] * std::sin(n * psi));
+  }
+  return d;
+}
+
+bool FlapHarmonics::IsZero() const {
+  return std::all_of(amplitude_rad.begin(), amplitude_rad.end(), [](double a) { return a == 0.0; });
+}
+
+bool TrailingEdgeFlap::IsValid(std::string* why) const {
+  std::string m;
+  const std::string who = fmt::format("flap '{}'", name);
+  if (name.empty()) {
+    m = "a flap needs a name";
+  } else if (!(chord_fraction >= 0.0 && chord_fraction <= 0.5)) {
+    m = fmt::format("{}: chord_fraction = {} must be in [0, 0.5]", who, chord_fraction);
+  } else if (!(span > 0.0 && span <= 1.0)) {
+    m = fmt::format("{}: span = {} must be in (0, 1] (fraction of R)", who, span);
+  } else if (!(centre > 0.0 && centre < 1.0) || !std::isfinite(centre)) {
+    m = fmt::format("{}: centre = {} must be in (0, 1) (r/R)", who, centre);
+  } else if (!(mass_kg_m >= 0.0) || !std::isfinite(mass_kg_m)) {
+    m = fmt::format("{}: mass = {} kg/m must be finite and >= 0", who, mass_kg_m);
+  } else if (!(cg_fraction >= 0.0 && cg_fraction <= 1.0)) {
+    m = fmt::format("{}: cg_fraction = {} must be in [0, 1]", who, cg_fraction);
+  } else {
+    for (double a : input.amplitude_rad) {
+      if (!std::isfinite(a) || std::abs(a) > 0.5) {
+        m = fmt::format("{}: input amplitudes must be finite and at most 0.5 rad", who);
+        break;
+      }
+    }
+  }
+  if (why != nullptr) *why = m;
+  return m.empty();
+}
+
+std::vector<TrailingEdgeFlap> DualServoFlaps(double m0) {
+  TrailingEdgeFlap f;
+  f.kind = FlapKind::kServo;
+  f.chord_fraction = 0.25;
+  f.span = 0.06;
+  f.mass_kg_m = 0.0625 * m0;
+  TrailingEdgeFlap inboard = f, outboard = f;
+  inboard.name = "inboard";
+  inboard.centre = 0.72;
+  outboard.name = "outboard";
+  outboard.centre = 0.92;
+  return {inboard, outboard};
+}
+
+std::vector<TrailingEdgeFlap> SinglePlainFlap(double m0) {
+  TrailingEdgeFlap f;
+  f.name = "flap";
+  f.kind = FlapKind::kPlain;
+  f.chord_fraction = 0.20;
+  f.span = 0.12;
+  f.centre = 0.75;
+  f.mass_kg_m = 0.0625 * m0;
+  return {f};
+}
+
+std::string CheckFlapLayout(const std::vector<TrailingEdgeFlap>& flaps, double root_cutout) {
+  std::string why;
+  for (std::size_t i = 0; i < flaps.size(); ++i) {
+    const TrailingEdgeFlap& f = flaps[i];
+    if (!f.IsValid(&why)) return why;
+    if (f.inner() < root_cutout - 1e-12 || f.outer() > 1.0 + 1e-12) {
+      return fmt::format("flap '{}' spans r/R = [{}, {}], outside [{}, 1] (root cutout to tip)",
+                         f.name, f.inner(), f.outer(), root_cutout);
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      const TrailingEdgeFlap& g = flaps[j];
+      if (g.name == f.name) return fmt::format("two flaps are named '{}'", f.name);
+      if (f.inner() < g.outer() - 1e-12 && g.inner() < f.outer() - 1e-12) {
+        return fmt::format("flaps '{}' and '{}' overlap", g.name, f.name);
+      }
+    }
+  }
+  return {};
+}
+
+}  // namespace rotorstudy::rotor
