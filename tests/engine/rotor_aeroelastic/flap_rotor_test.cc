@@ -139,5 +139,43 @@ TEST(FlapRotor, ZeroChordFlapLeavesOnlyTheFlapDrag) {
   EXPECT_GT((z_none - z0).norm(), 0.0);  // the drag term is there
 }
 
+// A rigid (every mode frozen), untwisted, unconed Table 8.1 blade in vacuum (ρ = 1e-12) at zero
+// pitch: the actuator holds the flap against its inertia about the hinge and the centrifugal
+// "propeller" moment of its c.g. below the disk plane. With the c.g. x_g aft of the hinge, the
+// hinge X_H aft of the elastic axis and I_h = I_cg + m x_g²: M_act = I_h δ̈ + m x_g sin δ Ω²
+// (X_H + x_g cos δ) per unit span (rigid body rotating about the shaft; Coriolis acts along the
+// span only), over the flap's span L_c R.
+TEST(FlapRotor, ActuatorMomentInVacuumIsTheFlapsInertiaAndPropellerMoment) {
+  constexpr double kTol = 1e-9;
+  const problem::DesignConfiguration config(1, BaselineVariant::kTable8_1);
+  auto sections = std::make_shared<const BladeSectionModel>(config.rotor().section_layout);
+  const BladeAnalysis blade = AnalyzeBlade(config.Blade(config.Baseline(), sections));
+  AeroelasticOptions o;
+  o.air_density = 1e-12;
+  o.dynamic_stall = false;
+  o.frozen_modes = {"f1", "f2", "f3", "l1", "l2", "t1", "t2", "a1"};
+  o.flaps = SinglePlainFlap(kM0);
+  o.flaps[0].input.amplitude_rad[4] = 2.0 * kDeg;  // δ_4c
+  const double chord = config.rotor().chord_m;
+  const BladeAeroelasticModel m(blade, chord, o);
+  std::vector<double> state(m.StateSize(), 0.0), dstate(m.StateSize());
+  BladeSnapshot snap = m.MakeSnapshot();
+  const double psi = 0.3, omega = m.omega();
+  m.Evaluate(psi, state.data(), BladeControls{}, FlightInputs{}, nullptr, dstate.data(), &snap);
+  const TrailingEdgeFlap& f = o.flaps[0];
+  const double delta = f.input.Deflection(psi), delta_ddot = omega * omega * f.input.Accel(psi);
+  const double cf = f.chord_fraction * chord;
+  const double xg = f.cg_fraction * cf, xh = (1.0 - f.chord_fraction) * chord - 0.25 * chord;
+  const double ih = f.mass_kg_m * (cf * cf / 12.0 + xg * xg);
+  const double expected = f.span * m.radius() *
+                          (ih * delta_ddot + f.mass_kg_m * xg * std::sin(delta) * omega * omega *
+                                                 (xh + xg * std::cos(delta)));
+  ASSERT_EQ(snap.flaps.size(), 1u);
+  EXPECT_NEAR(snap.flaps[0].deflection_rad, delta, 1e-15);
+  EXPECT_NEAR(snap.flaps[0].actuator_moment_nm, expected, kTol * std::abs(expected));
+  EXPECT_NEAR(snap.flaps[0].actuator_power_w, expected * omega * f.input.Rate(psi),
+              kTol * std::abs(expected * omega * f.input.Rate(psi)));
+}
+
 }  // namespace
 }  // namespace rotorstudy::rotor
