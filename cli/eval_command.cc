@@ -81,8 +81,9 @@ EvalInput FromStore(const GlobalOptions& options, const EvalArgs& args) {
   if (!args.spec.empty() || !args.design.empty() || !args.point.empty() ||
       !args.condition.empty() || !args.flap.empty()) {
     throw UsageError(
-        "eval NAME --evaluation ID takes the design, condition and flap input from the "
-        "evaluation: drop --spec, --design, --point, --condition and --flap");
+        "eval NAME --evaluation ID takes the design and condition from the evaluation: drop "
+        "--spec, --design, --point and --condition (and --flap: the flap input is the "
+        "evaluation's)");
   }
   app::StoredEvaluation stored =
       app::LoadStoredEvaluation(options.db_path, args.study, args.evaluation);
