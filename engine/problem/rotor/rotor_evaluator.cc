@@ -32,11 +32,16 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 }  // namespace
 
 bool RotorEvaluatorOptions::IsValid(std::string* why) const {
-  return structure.IsValid(why) && aircraft.IsValid(why) && stability.IsValid(why) &&
-         stress.IsValid(why) && noise.IsValid(why);
+  if (!(structure.IsValid(why) && aircraft.IsValid(why) && stability.IsValid(why) &&
+        stress.IsValid(why) && noise.IsValid(why))) {
+    return false;
+  }
+  const std::string f = rotor::CheckFlapLayout(BladeFlaps(flaps, 1.0), 0.0);
+  if (why != nullptr && !f.empty()) *why = "flaps: " + f;
+  return f.empty();
 }
 
-std::vector<OutputSpec> RotorOutputSpecs() {
+std::vector<OutputSpec> RotorOutputSpecs(bool flaps) {
   std::vector<OutputSpec> specs = StructuralOutputSpecs();
   specs.push_back({"stability_margin", "-",
                    "hover stability: max over modes f1..t2 of Re(s)/Omega + 0.01 (Eq. 7.9, <= 0 "
@@ -116,6 +121,7 @@ std::vector<OutputSpec> RotorOutputSpecs() {
   specs.push_back({"margin_noise", "-",
                    "j_n / j_n_limit - 1 (noise constraint, <= 0 feasible; only with [noise] "
                    "j_n_limit)"});
+  if (flaps) AppendFlapOutputSpecs(&specs);
   return specs;
 }
 
@@ -150,7 +156,8 @@ std::string RotorEvaluator::Identity() const {
       FormatExact(s.model.profile_drag), FormatExact(s.model.root_cutout),
       static_cast<int>(s.model.spacing), s.model.num_strips, static_cast<int>(s.aerodynamics),
       FormatExact(options_.stress.allowable_pa), options_.skip_forward_flight_when_infeasible,
-      levels, options_.noise.Canonical());
+      levels, options_.noise.Canonical()) +
+         FlapIdentity(options_.flaps);
 }
 
 const DesignSpace& RotorEvaluator::Space() const { return problem().configuration().space(); }
@@ -185,7 +192,9 @@ std::vector<double> RotorEvaluator::CheapConstraintValuesOf(const DesignVector& 
   return structure_.CheapConstraintValuesOf(x, names);
 }
 
-std::vector<OutputSpec> RotorEvaluator::Outputs() const { return RotorOutputSpecs(); }
+std::vector<OutputSpec> RotorEvaluator::Outputs() const {
+  return RotorOutputSpecs(options_.flaps.present());
+}
 
 // The pipeline (rotor_evaluation_stages.h): the condition and fidelity are checked first (they
 // throw InputError), then the per-design context is built once and the stages run in order

@@ -22,6 +22,7 @@
 #include "engine/core/evaluator.h"
 #include "engine/problem/rotor/rotor_fidelity.h"
 #include "engine/problem/rotor/rotor_noise_settings.h"
+#include "engine/problem/rotor/rotor_flaps.h"
 #include "engine/problem/rotor/structure_evaluator.h"
 #include "engine/rotor/aeroelastic/aeroelastic_model.h"
 #include "engine/rotor/response/forward_flight.h"
@@ -40,13 +41,16 @@ struct RotorEvaluatorOptions {
   bool skip_forward_flight_when_infeasible = true;
   // Carpet and microphone acoustics of the trimmed solution (the [noise] section).
   RotorNoiseSettings noise;
+  // Trailing-edge flaps with their prescribed input ([flaps], rotor_flaps.h); none by default.
+  // Only when present they enter the identity and add the flap outputs.
+  RotorFlapSpec flaps;
   bool IsValid(std::string* why) const;
 };
 
 // Names, units and descriptions of every output, in order: StructuralOutputSpecs(), then the
 // hover-stability outputs, then the forward-flight outputs (absent when skipped), then the noise
-// outputs (only where RotorNoiseSettings applies).
-std::vector<OutputSpec> RotorOutputSpecs();
+// outputs (only where RotorNoiseSettings applies), then — with flaps — the flap outputs.
+std::vector<OutputSpec> RotorOutputSpecs(bool flaps = false);
 
 class RotorEvaluator : public Evaluator {
  public:

@@ -13,6 +13,7 @@
 #include "engine/core/design_space.h"
 #include "engine/core/evaluation.h"
 #include "engine/problem/rotor/rotor_noise_settings.h"
+#include "engine/problem/rotor/rotor_flaps.h"
 #include "engine/problem/rotor/structural_constraints.h"
 #include "engine/sbo/doe/olh.h"
 
@@ -98,6 +99,10 @@ struct StudySpec {
   // carpet_horizontal, microphone = [x, y, z] (units of R), panels_per_side,
   // samples_per_revolution, thickness_ratio, j_n_limit (Pa: adds the constraint margin_noise).
   RotorNoiseSettings noise;
+  // [flaps] layout = "dual-servo" | "plain", then any of chord_fraction, span, mass_fraction
+  // (every flap), centre (a number, or one per flap), input ("2c=1.5" or "outboard:4c=1", a
+  // string or a list of them, as `eval --flap`). Absent: no flaps (docs/spec.md).
+  RotorFlapSpec flaps;
 
   std::vector<DesignVariable> variables;  // declared ones (command); empty = the evaluator's
   std::vector<OutputSpec> outputs;        // declared ones (command); empty = the evaluator's

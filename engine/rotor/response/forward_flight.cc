@@ -207,6 +207,7 @@ Solver::Evaluation Solver::Revolution(const Eigen::VectorXd& z, double step_deg,
     r.root_loads.clear();
     r.tip_deflection.clear();
     r.tip_twist.clear();
+    r.flaps.clear();
     r.record_psi.clear();
     r.record_y.clear();
     r.record_pitch.clear();
@@ -239,6 +240,7 @@ Solver::Evaluation Solver::Revolution(const Eigen::VectorXd& z, double step_deg,
         model_.AcousticSamples(psi, x, controls, flight, switches.data(),
                                &r.acoustic_sources.back());
       }
+      if (!snap.flaps.empty()) r.flaps.push_back(snap.flaps);
       if (s % record_every == 0) {
         r.record_psi.push_back(psi);
         r.record_y.emplace_back(x, x + n);
