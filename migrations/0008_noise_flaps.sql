@@ -1,8 +1,10 @@
--- 0008_noise: typed result columns for the carpet and skid-microphone acoustics of rotor studies
+-- 0008_noise_flaps: typed result columns for the carpet and skid-microphone acoustics of rotor
+-- studies and for their trailing-edge flaps
 -- (rotor model version 4, issue 16): the noise objective J_N of Eq. 7.2 and its smooth variant,
 -- the loudest carpet point and where it is, the microphone's BVI level and its BPF harmonics
 -- 6-17 (the control vector of active noise control, Eq. 7.67). Results without acoustics (other
--- conditions, [noise] enabled = false, earlier model versions) keep NULL.
+-- conditions, [noise] enabled = false, earlier model versions) keep NULL, as do the flap columns of
+-- rotors without [flaps].
 
 ALTER TABLE result ADD COLUMN j_n REAL;  -- [Pa] sum of the carpet points' BVI-band rms pressures at or above threshold_db
 ALTER TABLE result ADD COLUMN j_n_smooth REAL;  -- [Pa] j_n with a logistic soft threshold
@@ -23,3 +25,6 @@ ALTER TABLE result ADD COLUMN nh15 REAL;  -- [Pa] amplitude of BPF harmonic 15 a
 ALTER TABLE result ADD COLUMN nh16 REAL;  -- [Pa] amplitude of BPF harmonic 16 at the skid microphone
 ALTER TABLE result ADD COLUMN nh17 REAL;  -- [Pa] amplitude of BPF harmonic 17 at the skid microphone
 ALTER TABLE result ADD COLUMN margin_noise REAL;  -- [-] j_n / j_n_limit - 1, the noise constraint ([noise] j_n_limit)
+ALTER TABLE result ADD COLUMN flap_peak_deg REAL;  -- [deg] peak flap deflection over the revolution, all flaps
+ALTER TABLE result ADD COLUMN flap_hinge_moment_peak REAL;  -- [N m] peak actuator (hinge) moment, all flaps
+ALTER TABLE result ADD COLUMN flap_power_w REAL;  -- [W] mean actuator power of all flaps on all blades
