@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -317,10 +318,13 @@ void FixedPoint() {
       if (eq != std::string::npos) f.settings[item.substr(0, eq)] = std::stod(item.substr(eq + 1));
     }
     const auto t0 = std::chrono::steady_clock::now();
+    const std::clock_t c0 = std::clock();
     const EvaluationResult r = e.Evaluate(DesignVector(x), c, f);
     const double s = Seconds(t0);
-    std::printf("case config %d %s [%s] design %s: %s, %.2f s\n", config, level.c_str(),
-                one.c_str(), design.c_str(), r.ok() ? "ok" : r.reason.c_str(), s);
+    const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+    std::printf("case config %d %s [%s] design %s: %s, %.2f s (cpu %.2f s)\n", config,
+                level.c_str(), one.c_str(), design.c_str(), r.ok() ? "ok" : r.reason.c_str(), s,
+                cpu);
     const auto detail = nlohmann::json::parse(r.detail_json.empty() ? "{}" : r.detail_json);
     std::printf(
         "| update | residual | geometry rms [m] | trim it | F4X | F4Y | F4Z | M4X | M4Y | M4Z | "
@@ -342,9 +346,13 @@ void FixedPoint() {
       }
     }
     if (r.ok() && r.Output("forward_flight_evaluated") > 0.5) {
-      std::printf("final: j_v %.4e f4z_ratio %.3f updates %.0f residual %.2e revolutions %d\n",
-                  r.Output("j_v"), r.Output("f4z_ratio"), r.Output("wake_updates"),
-                  r.Output("wake_residual"), detail["forward_flight"]["revolutions"].get<int>());
+      const auto& ff = detail["forward_flight"];
+      std::printf(
+          "final: j_v %.6e f4z_ratio %.3f updates %.0f residual %.2e revolutions %d trim "
+          "iterations %d jacobians %d rhs %lld\n",
+          r.Output("j_v"), r.Output("f4z_ratio"), r.Output("wake_updates"),
+          r.Output("wake_residual"), ff["revolutions"].get<int>(), ff["iterations"].get<int>(),
+          ff["jacobians"].get<int>(), ff["rhs_evaluations"].get<long long>());
     }
     std::fflush(stdout);
   } while (!all.eof());

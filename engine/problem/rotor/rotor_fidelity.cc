@@ -135,6 +135,13 @@ constexpr FidelitySettingRow kFidelitySettings[] = {
                                      : rotor::DistortionIntegration::kTrapezoidal;
      }},
     {"extra_wake_updates", [](double v, auto&, auto& f) { f.extra_wake_updates = Rounded(v); }},
+    {"trim_solver",  // 0 Broyden, 1 KINSOL Newton with line search
+     [](double v, auto&, auto& f) {
+       f.trim_solver =
+           v >= 0.5 ? rotor::TrimSolverMethod::kKinsolNewton : rotor::TrimSolverMethod::kBroyden;
+     }},
+    {"trim_tolerance", [](double v, auto&, auto& f) { f.trim_tolerance = v; }},
+    {"periodicity_tolerance", [](double v, auto&, auto& f) { f.periodicity_tolerance = v; }},
 };
 
 void ApplyFidelitySetting(const std::string& key, double value, rotor::AeroelasticOptions* m,
@@ -159,7 +166,7 @@ std::string RotorFidelity::Canonical() const {
       "inflow={},wake_step={},wake_revs={},updates={},sweeps={},core={},growth={},relax={},dual={}/"
       "{},"
       "gw={},gtol={},fp={}/{}/{},extra={},tol={},{},iters={},path={},free={},dcore={},gavg={},"
-      "bound={})",
+      "bound={}{})",
       level, static_cast<int>(m.attached_flow), m.dynamic_stall ? 1 : 0, m.prandtl_glauert ? 1 : 0,
       FormatExact(m.lift_curve_slope), FormatExact(m.profile_drag), m.num_strips,
       FormatExact(m.root_cutout), static_cast<int>(m.spacing), FormatExact(f.azimuth_step_deg),
@@ -174,7 +181,12 @@ std::string RotorFidelity::Canonical() const {
       FormatExact(f.periodicity_tolerance), FormatExact(f.trim_tolerance), f.max_iterations,
       static_cast<int>(f.wake.integration), FormatExact(f.wake.free_wake_revolutions),
       FormatExact(f.wake.distortion_core_radius_chords), f.wake_circulation_average ? 1 : 0,
-      f.wake.include_bound_vortices ? 1 : 0);
+      f.wake.include_bound_vortices ? 1 : 0,
+      // A setting added later names itself only away from its default, so that the identities
+      // of existing specs stay what they were.
+      f.trim_solver == rotor::TrimSolverMethod::kBroyden
+          ? std::string()
+          : fmt::format(",trim={}", rotor::ToString(f.trim_solver)));
 }
 
 RotorFidelity ResolveRotorFidelity(const Fidelity& fidelity) {

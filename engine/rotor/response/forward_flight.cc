@@ -4,7 +4,6 @@
 #include <fmt/format.h>
 
 #include <Eigen/Geometry>
-#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -13,6 +12,7 @@
 #include "engine/core/errors.h"
 #include "engine/rotor/inflow/momentum_inflow.h"
 #include "engine/rotor/response/blade_integrator.h"
+#include "engine/rotor/solvers/trim_solver.h"
 
 namespace rotorstudy::rotor {
 
@@ -84,14 +84,6 @@ class Solver {
     bool finite = true;
   };
 
-  double Merit(const Eigen::VectorXd& r) const {
-    double m = 0.0;
-    for (int i = 0; i < 2 * na_; ++i) {
-      m = std::max(m, std::abs(r(i)) / options_.periodicity_tolerance);
-    }
-    for (int i = 2 * na_; i < nu_; ++i) m = std::max(m, std::abs(r(i)) / options_.trim_tolerance);
-    return m;
-  }
   bool Cancelled() const { return cancel_ != nullptr && cancel_->load(); }
   TrimVariables Trim(const Eigen::VectorXd& z) const {
     TrimVariables t;
@@ -108,7 +100,7 @@ class Solver {
   }
   FlightInputs Flight(double alpha, bool* ok) const;
   Evaluation Revolution(const Eigen::VectorXd& z, double step_deg, bool accept, bool record);
-  bool Jacobian(const Eigen::VectorXd& z);
+  bool Jacobian(const Eigen::VectorXd& z, Eigen::MatrixXd* jac);
   ResponseTermination Stage(double tolerance_scale, Eigen::VectorXd* z, Evaluation* last);
   void BuildWake(double alpha);
   // One update of the wake–trim fixed point (see ForwardFlightOptions::wake_updates).
@@ -145,9 +137,8 @@ class Solver {
   Evaluation last_;
   ResponseTermination wake_failure_ = ResponseTermination::kConverged;
   double previous_residual_ = 1.0;
-  // Broyden.
-  Eigen::MatrixXd jac_;
-  bool have_jac_ = false;
+  // The trim's Jacobian, reused across wake updates.
+  TrimJacobian trim_jac_;
   ForwardFlightResult result_;
 };
 
@@ -304,11 +295,11 @@ Solver::Evaluation Solver::Revolution(const Eigen::VectorXd& z, double step_deg,
   return e;
 }
 
-bool Solver::Jacobian(const Eigen::VectorXd& z) {
+bool Solver::Jacobian(const Eigen::VectorXd& z, Eigen::MatrixXd* jac) {
   const double step = options_.jacobian_azimuth_step_deg;
   const Evaluation base = Revolution(z, step, false, false);
   if (!base.finite) return false;
-  jac_.resize(nu_, nu_);
+  jac->resize(nu_, nu_);
   for (int j = 0; j < nu_; ++j) {
     if (Cancelled()) return false;
     const double h = 1e-4 * std::max(1.0, std::abs(z(j)));
@@ -316,64 +307,54 @@ bool Solver::Jacobian(const Eigen::VectorXd& z) {
     zp(j) += h;
     const Evaluation e = Revolution(zp, step, false, false);
     if (!e.finite) return false;
-    jac_.col(j) = (e.residual - base.residual) / h;
+    jac->col(j) = (e.residual - base.residual) / h;
   }
-  have_jac_ = true;
-  ++result_.jacobians;
   return true;
 }
 
 ResponseTermination Solver::Stage(double tolerance_scale, Eigen::VectorXd* z, Evaluation* last) {
-  const double step = options_.azimuth_step_deg;
-  if (Cancelled()) return ResponseTermination::kCancelled;
-  Evaluation e = Revolution(*z, step, true, false);
-  if (!e.finite) return ResponseTermination::kNonFinite;
-  double merit = Merit(e.residual);
-  int stagnant = 0;
-  for (int it = 0; it < options_.max_iterations; ++it) {
-    *last = e;
-    if (merit <= tolerance_scale) return ResponseTermination::kConverged;
-    if (Cancelled()) return ResponseTermination::kCancelled;
-    if (!have_jac_ || (stagnant >= 4 && result_.jacobians < options_.max_jacobians)) {
-      if (!Jacobian(*z)) {
-        return Cancelled() ? ResponseTermination::kCancelled : ResponseTermination::kNonFinite;
-      }
-      stagnant = 0;
-    }
-    Eigen::VectorXd dz = jac_.partialPivLu().solve(-e.residual);
-    if (!dz.allFinite()) return ResponseTermination::kNonFinite;
-    // Step limits: 3° on the trim angles, 0.2 on the modal coordinates.
-    double scale = 1.0;
-    for (int i = 0; i < nu_; ++i) {
-      const double cap = i >= 2 * na_ ? 3.0 * kDeg : 0.2;
-      if (std::abs(dz(i)) * scale > cap) scale = cap / std::abs(dz(i));
-    }
-    dz *= scale;
-    const Eigen::VectorXd z_new = *z + dz;
-    if (Cancelled()) return ResponseTermination::kCancelled;
-    const Evaluation e_new = Revolution(z_new, step, true, false);
-    ++result_.iterations;
-    if (!e_new.finite) return ResponseTermination::kNonFinite;
-    // Broyden's ("good") rank-one update of the Jacobian.
-    const double dz2 = dz.squaredNorm();
-    if (dz2 > 0.0) {
-      jac_ += ((e_new.residual - e.residual) - jac_ * dz) * dz.transpose() / dz2;
-    }
-    const double merit_new = Merit(e_new.residual);
-    stagnant = merit_new > 0.8 * merit ? stagnant + 1 : 0;
-    *z = z_new;
-    e = e_new;
-    merit = merit_new;
-    for (int i = 2 * na_; i < nu_; ++i) {
-      if (std::abs((*z)(i)) > 0.6) return ResponseTermination::kDiverged;
-    }
-    for (int i = 0; i < 2 * na_; ++i) {
-      if (std::abs((*z)(i)) > 2.0) return ResponseTermination::kDiverged;
-    }
+  // Every residual is a revolution at the production step whose state is carried on (Broyden
+  // and KINSOL alike); the solver leaves z at the last finite one, *last.
+  TrimSystem system;
+  system.residual = [&](const Eigen::VectorXd& zz, Eigen::VectorXd* r) {
+    Evaluation e = Revolution(zz, options_.azimuth_step_deg, true, false);
+    if (!e.finite) return false;
+    *r = e.residual;
+    *last = std::move(e);
+    return true;
+  };
+  system.jacobian = [&](const Eigen::VectorXd& zz, Eigen::MatrixXd* j) { return Jacobian(zz, j); };
+  system.cancelled = [&] { return Cancelled(); };
+  system.tolerance.resize(nu_);
+  system.step_limit.resize(nu_);
+  system.bound.resize(nu_);
+  for (int i = 0; i < nu_; ++i) {
+    const bool trim = i >= 2 * na_;
+    system.tolerance(i) = trim ? options_.trim_tolerance : options_.periodicity_tolerance;
+    system.step_limit(i) = trim ? 3.0 * kDeg : 0.2;  // 3° on the trim angles, 0.2 modal
+    system.bound(i) = trim ? 0.6 : 2.0;              // the physical range (kDiverged beyond)
   }
-  *last = e;
-  return merit <= tolerance_scale ? ResponseTermination::kConverged
-                                  : ResponseTermination::kMaxIterations;
+  TrimSolveOptions o;
+  o.method = options_.trim_solver;
+  o.max_iterations = options_.max_iterations;
+  o.tolerance_scale = tolerance_scale;
+  trim_jac_.max_computed = options_.max_jacobians;
+  const TrimSolveSummary s = SolveTrim(system, o, &trim_jac_, z);
+  result_.iterations += s.iterations;
+  result_.jacobians = trim_jac_.computed;
+  switch (s.status) {
+    case TrimSolveStatus::kConverged:
+      return ResponseTermination::kConverged;
+    case TrimSolveStatus::kMaxIterations:
+      return ResponseTermination::kMaxIterations;
+    case TrimSolveStatus::kDiverged:
+      return ResponseTermination::kDiverged;
+    case TrimSolveStatus::kNonFinite:
+      return ResponseTermination::kNonFinite;
+    case TrimSolveStatus::kCancelled:
+      return ResponseTermination::kCancelled;
+  }
+  return ResponseTermination::kNonFinite;
 }
 
 void Solver::BuildWake(double alpha) {
@@ -442,7 +423,7 @@ FixedPointStep Solver::WakeMap(const std::vector<double>& u, std::vector<double>
     state_ = state_before;
     switches_ = switches_before;
     roll_ = roll_before;
-    have_jac_ = false;
+    trim_jac_.valid = false;
     t = Stage(final_trim ? 1.0 : 30.0, &z_, &last_);
   }
   if (t != ResponseTermination::kConverged) {

@@ -19,6 +19,7 @@
 #include "engine/rotor/aeroelastic/aeroelastic_model.h"
 #include "engine/rotor/hub_loads/hub_loads.h"
 #include "engine/rotor/solvers/fixed_point.h"
+#include "engine/rotor/solvers/trim_solver.h"
 #include "engine/rotor/trim/propulsive_trim.h"
 #include "engine/rotor/wake/rotor_wake.h"
 
@@ -101,7 +102,11 @@ struct ForwardFlightOptions {
   int extra_wake_updates = 0;
   // Start of the wake (null: the Drees stage's circulation and the undistorted wake).
   std::shared_ptr<const WakeStart> initial_wake;
-  int max_iterations = 40;  // Broyden iterations per stage
+  int max_iterations = 40;  // Broyden (or KINSOL Newton) iterations per stage
+  // Solver of the coupled periodicity + trim system of each stage (trim_solver.h): our Broyden
+  // iteration or KINSOL's Newton with line search on the same Broyden-updated Jacobian
+  // (docs/physics.md §4.2 says which is faster and why Broyden is the default).
+  TrimSolverMethod trim_solver = TrimSolverMethod::kBroyden;
   // Finite-difference Jacobians per solve, refreshed after 4 stagnant Broyden steps: one for the
   // Drees stage and the rest for the 4 wake updates (3 left some ONERA-dominated DS designs
   // untrimmed whose neighbours trim; docs/physics.md §4.4).
