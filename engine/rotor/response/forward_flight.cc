@@ -100,7 +100,8 @@ class Solver {
   }
   FlightInputs Flight(double alpha, bool* ok) const;
   Evaluation Revolution(const Eigen::VectorXd& z, double step_deg, bool accept, bool record);
-  bool Jacobian(const Eigen::VectorXd& z, Eigen::MatrixXd* jac);
+  // Forward differences of revolutions at `step` [deg] from the carried state.
+  bool Jacobian(const Eigen::VectorXd& z, double step, Eigen::MatrixXd* jac);
   ResponseTermination Stage(double tolerance_scale, Eigen::VectorXd* z, Evaluation* last);
   void BuildWake(double alpha);
   // One update of the wake–trim fixed point (see ForwardFlightOptions::wake_updates).
@@ -295,8 +296,7 @@ Solver::Evaluation Solver::Revolution(const Eigen::VectorXd& z, double step_deg,
   return e;
 }
 
-bool Solver::Jacobian(const Eigen::VectorXd& z, Eigen::MatrixXd* jac) {
-  const double step = options_.jacobian_azimuth_step_deg;
+bool Solver::Jacobian(const Eigen::VectorXd& z, double step, Eigen::MatrixXd* jac) {
   const Evaluation base = Revolution(z, step, false, false);
   if (!base.finite) return false;
   jac->resize(nu_, nu_);
@@ -323,7 +323,16 @@ ResponseTermination Solver::Stage(double tolerance_scale, Eigen::VectorXd* z, Ev
     *last = std::move(e);
     return true;
   };
-  system.jacobian = [&](const Eigen::VectorXd& zz, Eigen::MatrixXd* j) { return Jacobian(zz, j); };
+  // Broyden corrects a Jacobian of coarse revolutions (jacobian_azimuth_step_deg); KINSOL's line
+  // search needs the Jacobian of the residual it searches on, so it differences revolutions at
+  // the production step (with the coarse one its Newton directions were not descent directions
+  // at the standard level: the line search failed at 30× the tolerances).
+  const double jacobian_step = options_.trim_solver == TrimSolverMethod::kKinsolNewton
+                                   ? options_.azimuth_step_deg
+                                   : options_.jacobian_azimuth_step_deg;
+  system.jacobian = [&, jacobian_step](const Eigen::VectorXd& zz, Eigen::MatrixXd* j) {
+    return Jacobian(zz, jacobian_step, j);
+  };
   system.cancelled = [&] { return Cancelled(); };
   system.tolerance.resize(nu_);
   system.step_limit.resize(nu_);

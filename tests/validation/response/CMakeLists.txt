@@ -12,3 +12,5 @@ rotorstudy_test(validation_baseline_regression SOURCES baseline_regression_test.
   LIBS rotorstudy_engine_problem LABELS slow)
 rotorstudy_test(validation_cvode_reference SOURCES cvode_reference_test.cc
   LIBS rotorstudy_engine_problem LABELS fast)
+rotorstudy_test(validation_kinsol_trim_reference SOURCES kinsol_trim_reference_test.cc
+  LIBS rotorstudy_engine_problem LABELS fast)
