@@ -144,6 +144,39 @@ BENCHMARK(BM_BviWakeSolver)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 
+// The trim solver by level (issue 12; docs/performance.md "KINSOL against Broyden for the
+// trim"): /solver (0 Broyden, the default; 1 KINSOL Newton with line search) /level (0 fast, 1
+// standard) /configuration (1: Table 9.1 baseline, 2: Table 8.1) /condition (0 BVI, 1 DS).
+// Counters: trim iterations, converged J_V, and 1 when the evaluation failed.
+void BM_TrimSolver(benchmark::State& state) {
+  const int config = static_cast<int>(state.range(2));
+  problem::RotorEvaluator e(config,
+                            config == 1 ? BaselineVariant::kTable9_1 : BaselineVariant::kTable8_1);
+  const bool ds = state.range(3) == 1;
+  Condition c;
+  c.name = ds ? "ds" : "bvi";
+  c.parameters = {{"advance_ratio", ds ? 0.35 : 0.15}, {"flight_path_angle_deg", ds ? 0.0 : 6.5}};
+  const Fidelity f{state.range(1) == 0 ? "fast" : "standard",
+                   {{"trim_solver", static_cast<double>(state.range(0))}}};
+  const DesignVector x = e.problem().configuration().Baseline();
+  EvaluationResult r;
+  for (auto _ : state) {
+    r = e.Evaluate(x, c, f);
+    benchmark::DoNotOptimize(r.outputs.data());
+  }
+  state.counters["failed"] = r.ok() ? 0.0 : 1.0;
+  if (r.ok()) {
+    state.counters["trim_it"] = r.Output("trim_iterations");
+    state.counters["j_v"] = r.Output("j_v");
+  }
+  state.SetLabel(state.range(0) == 0 ? "broyden" : "kinsol");
+}
+BENCHMARK(BM_TrimSolver)->ArgsProduct({{0, 1}, {0}, {1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TrimSolver)
+    ->ArgsProduct({{0, 1}, {1}, {1, 2}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+
 // The per-design context of the staged evaluator (issue 13; docs/performance.md): /0 builds it
 // (spanwise design, sections at the reference-axis stations, offset, beam FE and modes), /1 does
 // what main's Evaluate did for the same results before its hover stability — the structural

@@ -1,12 +1,12 @@
 // Trimmed periodic forward-flight response of one blade (seed §6.4, Eqs. 6.21–6.50): RK4 in
 // azimuth, periodicity of the structural states and propulsive trim solved together by Broyden's
-// method from a finite-difference Jacobian (shooting over one revolution, PHYSICS.md §2.9 and
-// §2.11 [REC]), Drees or free-wake inflow (the wake–trim coupling a fixed point in the bound
-// circulation the wake carries, iterated to a tolerance by KINSOL's Anderson acceleration or by
-// damped relaxation; the Broyden Jacobian is reused across wake updates), hub loads by
-// force summation of identical blades (Eqs. 6.22–6.36), J_V (Eq. 7.1), J_P (Eq. 7.3), and the
-// histories the evaluator stores. Non-convergence is an outcome in the result, never an
-// exception.
+// method from a finite-difference Jacobian, or by KINSOL's Newton iteration with line search
+// (shooting over one revolution, PHYSICS.md §2.9 and §2.11 [REC]; solvers/trim_solver.h), Drees or
+// free-wake inflow (the wake–trim coupling a fixed point in the bound circulation the wake carries,
+// iterated to a tolerance by KINSOL's Anderson acceleration or by damped relaxation; the trim
+// Jacobian is reused across wake updates), hub loads by force summation of identical blades
+// (Eqs. 6.22–6.36), J_V (Eq. 7.1), J_P (Eq. 7.3), and the histories the evaluator stores.
+// Non-convergence is an outcome in the result, never an exception.
 #pragma once
 
 #include <Eigen/Core>

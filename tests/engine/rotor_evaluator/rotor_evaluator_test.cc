@@ -162,5 +162,18 @@ TEST(RotorEvaluator, IdentityNamesTheModelAndItsSettings) {
   EXPECT_EQ(ResolveRotorFidelity(Fidelity{"default", {}}).level, "standard");
 }
 
+// The trim solver (issue 12) is a setting of the fidelity: the KINSOL path resolves to another
+// canonical fidelity, and the default (Broyden) leaves the canonical text — and so the identity of
+// every existing spec — as it was.
+TEST(RotorEvaluator, TrimSolverIsPartOfTheFidelityOnlyAwayFromItsDefault) {
+  const std::string plain = ResolveRotorFidelity(Fidelity{"standard", {}}).Canonical();
+  EXPECT_EQ(ResolveRotorFidelity(Fidelity{"standard", {{"trim_solver", 0.0}}}).Canonical(), plain);
+  EXPECT_EQ(plain.find("trim="), std::string::npos) << plain;
+  const RotorFidelity kinsol = ResolveRotorFidelity(Fidelity{"standard", {{"trim_solver", 1.0}}});
+  EXPECT_EQ(kinsol.flight.trim_solver, rotor::TrimSolverMethod::kKinsolNewton);
+  EXPECT_NE(kinsol.Canonical().find(",trim=kinsol_newton"), std::string::npos)
+      << kinsol.Canonical();
+}
+
 }  // namespace
 }  // namespace rotorstudy::problem
