@@ -1,12 +1,12 @@
 // Trimmed periodic forward-flight response of one blade (seed §6.4, Eqs. 6.21–6.50): RK4 in
 // azimuth, periodicity of the structural states and propulsive trim solved together by Broyden's
-// method from a finite-difference Jacobian (shooting over one revolution, PHYSICS.md §2.9 and
-// §2.11 [REC]), Drees or free-wake inflow (the wake–trim coupling a fixed point in the bound
-// circulation the wake carries, iterated to a tolerance by KINSOL's Anderson acceleration or by
-// damped relaxation; the Broyden Jacobian is reused across wake updates), hub loads by
-// force summation of identical blades (Eqs. 6.22–6.36), J_V (Eq. 7.1), J_P (Eq. 7.3), and the
-// histories the evaluator stores. Non-convergence is an outcome in the result, never an
-// exception.
+// method from a finite-difference Jacobian, or by KINSOL's Newton iteration with line search
+// (shooting over one revolution, PHYSICS.md §2.9 and §2.11 [REC]; solvers/trim_solver.h), Drees or
+// free-wake inflow (the wake–trim coupling a fixed point in the bound circulation the wake carries,
+// iterated to a tolerance by KINSOL's Anderson acceleration or by damped relaxation; the trim
+// Jacobian is reused across wake updates), hub loads by force summation of identical blades
+// (Eqs. 6.22–6.36), J_V (Eq. 7.1), J_P (Eq. 7.3), and the histories the evaluator stores.
+// Non-convergence is an outcome in the result, never an exception.
 #pragma once
 
 #include <Eigen/Core>
@@ -19,6 +19,7 @@
 #include "engine/rotor/aeroelastic/aeroelastic_model.h"
 #include "engine/rotor/hub_loads/hub_loads.h"
 #include "engine/rotor/solvers/fixed_point.h"
+#include "engine/rotor/solvers/trim_solver.h"
 #include "engine/rotor/trim/propulsive_trim.h"
 #include "engine/rotor/wake/rotor_wake.h"
 
@@ -101,7 +102,11 @@ struct ForwardFlightOptions {
   int extra_wake_updates = 0;
   // Start of the wake (null: the Drees stage's circulation and the undistorted wake).
   std::shared_ptr<const WakeStart> initial_wake;
-  int max_iterations = 40;  // Broyden iterations per stage
+  int max_iterations = 40;  // Broyden (or KINSOL Newton) iterations per stage
+  // Solver of the coupled periodicity + trim system of each stage (trim_solver.h): our Broyden
+  // iteration or KINSOL's Newton with line search on the same Broyden-updated Jacobian
+  // (docs/physics.md §4.2 says which is faster and why Broyden is the default).
+  TrimSolverMethod trim_solver = TrimSolverMethod::kBroyden;
   // Finite-difference Jacobians per solve, refreshed after 4 stagnant Broyden steps: one for the
   // Drees stage and the rest for the 4 wake updates (3 left some ONERA-dominated DS designs
   // untrimmed whose neighbours trim; docs/physics.md §4.4).
