@@ -48,10 +48,8 @@ std::optional<std::pair<Eigen::VectorXd, sbo::ReferenceRule>> DefaultReference(
   return std::pair{reference, sbo::ReferenceRule::kEgoRun};
 }
 
-}  // namespace
-
-ParetoOutcome ComputeParetoSet(const std::string& db_path, const ParetoRequest& request) {
-  store::Connection db = OpenStore(db_path, StoreAccess::kWrite);
+// The analysis of ComputeParetoSet without recording it (pareto_set_id stays 0).
+ParetoOutcome AnalyzePareto(store::Connection& db, const ParetoRequest& request) {
   ParetoOutcome out;
   out.study = store::LoadStudy(db, request.study);
   const store::StudyRecord& study = out.study;
@@ -111,12 +109,10 @@ ParetoOutcome ComputeParetoSet(const std::string& db_path, const ParetoRequest& 
   }
   out.set = sbo::AnalyzePareto(h.history.objectives, out.reference, out.usable);
   const bool show_conditions = settings.ShowConditions();
-  nlohmann::json objective_names = nlohmann::json::array();
   for (const auto& o : settings.objectives) {
     out.objective_labels.push_back(o.Label(show_conditions));
-    objective_names.push_back(out.objective_labels.back());
+    out.objective_outputs.push_back(o.output);
   }
-  std::vector<store::ParetoMemberRecord> records;
   for (std::size_t i = 0; i < out.set.members.size(); ++i) {
     ParetoMember member;
     member.row = out.set.members[i];
@@ -124,6 +120,26 @@ ParetoOutcome ComputeParetoSet(const std::string& db_path, const ParetoRequest& 
     member.crowding = out.set.crowding[i];
     member.contribution = out.set.contributions[static_cast<Eigen::Index>(i)];
     out.members.push_back(member);
+  }
+  out.designs = h.designs;
+  out.objectives = h.history.objectives;
+  return out;
+}
+
+}  // namespace
+
+ParetoOutcome AnalyzeStudyPareto(const std::string& db_path, const ParetoRequest& request) {
+  store::Connection db = OpenStore(db_path, StoreAccess::kRead);
+  return AnalyzePareto(db, request);
+}
+
+ParetoOutcome ComputeParetoSet(const std::string& db_path, const ParetoRequest& request) {
+  store::Connection db = OpenStore(db_path, StoreAccess::kWrite);
+  ParetoOutcome out = AnalyzePareto(db, request);
+  const int m = static_cast<int>(out.objective_labels.size());
+  const nlohmann::json objective_names = out.objective_labels;
+  std::vector<store::ParetoMemberRecord> records;
+  for (const ParetoMember& member : out.members) {
     store::ParetoMemberRecord record;
     record.evaluation_id = member.evaluation_id;
     record.crowding = member.crowding;
@@ -132,11 +148,9 @@ ParetoOutcome ComputeParetoSet(const std::string& db_path, const ParetoRequest& 
   }
   const nlohmann::json reference_json(
       std::vector<double>(out.reference.data(), out.reference.data() + m));
-  out.pareto_set_id = store::RecordParetoSet(db, study.id, objective_names.dump(), "evaluations",
-                                             reference_json.dump(), out.reference_rule,
-                                             out.set.hypervolume, records);
-  out.designs = h.designs;
-  out.objectives = h.history.objectives;
+  out.pareto_set_id = store::RecordParetoSet(db, out.study.id, objective_names.dump(),
+                                             "evaluations", reference_json.dump(),
+                                             out.reference_rule, out.set.hypervolume, records);
   return out;
 }
 

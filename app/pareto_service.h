@@ -32,7 +32,8 @@ struct ParetoMember {
 struct ParetoOutcome {
   store::StudyRecord study;
   std::int64_t pareto_set_id = 0;
-  std::vector<std::string> objective_labels;  // "output", or "output@condition" with several
+  std::vector<std::string> objective_labels;   // "output", or "output@condition" with several
+  std::vector<std::string> objective_outputs;  // the output of each label (for its units)
   // One row per distinct design of the study.
   std::vector<DesignVector> designs;
   Eigen::MatrixXd objectives;  // rows x objectives, objective units
@@ -47,5 +48,8 @@ struct ParetoOutcome {
 // Throws InputError for an unknown output, fewer than two objectives or no feasible evaluation,
 // UsageError for a reference point of the wrong size.
 ParetoOutcome ComputeParetoSet(const std::string& db_path, const ParetoRequest& request);
+
+// The same analysis without recording it (read-only; pareto_set_id is 0), for `report`.
+ParetoOutcome AnalyzeStudyPareto(const std::string& db_path, const ParetoRequest& request);
 
 }  // namespace rotorstudy::app

@@ -1,6 +1,7 @@
 # The CLI: rotorstudy_cli holds every command's argument parsing and printing over rotorstudy_app
 # (tests and docs generators link it); the rotorstudy binary is main.cc on top of it.
-file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc
+     ${CMAKE_CURRENT_SOURCE_DIR}/report/*.cc)
 list(REMOVE_ITEM cli_sources ${CMAKE_CURRENT_SOURCE_DIR}/main.cc)
 add_library(rotorstudy_cli STATIC ${cli_sources})
 target_include_directories(rotorstudy_cli PUBLIC ${PROJECT_SOURCE_DIR})

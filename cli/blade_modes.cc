@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <memory>
@@ -91,8 +92,21 @@ std::string ReadFile(const std::string& path, const char* what) {
 void WriteFanPlot(const std::vector<double>& rpm, const std::vector<std::vector<double>>& hz,
                   const std::vector<std::string>& names, double nominal_rpm,
                   const std::string& title, const std::string& path) {
+  WriteSvgFile(FanPlot(rpm, hz, names, nominal_rpm, title), path);
+}
+
+}  // namespace
+
+LinePlot FanPlot(const std::vector<double>& rpm, const std::vector<std::vector<double>>& hz,
+                 const std::vector<std::string>& names, double nominal_rpm,
+                 const std::string& title) {
   LinePlot plot;
   plot.title = title;
+  if (names.size() == 8) {
+    plot.note = "axial mode " + names.back() +
+                " (about 19/rev) not drawn: far above the 6/rev line; see the table";
+  }
+  plot.clip_id = "fan-area";
   plot.x_label = "rotor speed [rpm]";
   plot.y_label = "frequency [Hz]";
   const double rpm_max = rpm.empty() ? nominal_rpm : rpm.back();
@@ -108,8 +122,10 @@ void WriteFanPlot(const std::vector<double>& rpm, const std::vector<std::vector<
   plot.y_max = 1.05 * hz_max;
   for (int n = 1; n <= 6; ++n) {
     PlotSeries line;
-    line.x = {0.0, rpm_max};
-    line.y = {0.0, n * rpm_max / 60.0};
+    // Ends where it leaves the frame, so its label stays inside.
+    const double end_rpm = std::min(rpm_max, 60.0 * plot.y_max / n);
+    line.x = {0.0, end_rpm};
+    line.y = {0.0, n * end_rpm / 60.0};
     line.color = "#9a9a9a";
     line.dashed = true;
     line.line_width = 1.0;
@@ -128,16 +144,15 @@ void WriteFanPlot(const std::vector<double>& rpm, const std::vector<std::vector<
     PlotSeries s;
     s.name = names[k];
     s.markers = true;
+    s.css_class = "mode";
     for (std::size_t i = 0; i < rpm.size(); ++i) {
       s.x.push_back(rpm[i]);
       s.y.push_back(hz[i][k]);
     }
     plot.series.push_back(std::move(s));
   }
-  WriteSvgFile(plot, path);
+  return plot;
 }
-
-}  // namespace
 
 BladeModesSpec ReadBladeModesSpec(const std::string& path) {
   const problem::StudySpec study = problem::LoadStudySpec(path);

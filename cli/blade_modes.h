@@ -4,7 +4,9 @@
 
 #include <ostream>
 #include <string>
+#include <vector>
 
+#include "cli/svg_plot.h"
 #include "engine/rotor/rotor_parameters.h"
 
 namespace rotorstudy::cli {
@@ -37,5 +39,12 @@ struct RpmRange {
   double start = 0.0, stop = 0.0, step = 0.0;
 };
 RpmRange ParseRpmRange(const std::string& text);
+
+// The fan plot: frequencies hz[i][k] [Hz] of modes `names` at rotor speeds rpm[i] [rpm], the
+// 1/rev … 6/rev lines and the nominal speed. The last mode (axial, ~19/rev) is left out and the
+// plot says so.
+LinePlot FanPlot(const std::vector<double>& rpm, const std::vector<std::vector<double>>& hz,
+                 const std::vector<std::string>& names, double nominal_rpm,
+                 const std::string& title);
 
 }  // namespace rotorstudy::cli

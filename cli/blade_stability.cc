@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -46,14 +47,22 @@ std::vector<double> ParseSweep(const std::string& text) {
 const char* kModes[8] = {"f1", "f2", "f3", "l1", "l2", "t1", "t2", "a1"};
 
 void WriteRootLocus(const std::vector<rotor::RootLocusPoint>& rfa,
-                    const std::vector<rotor::RootLocusPoint>& qs, const std::string& title,
-                    const std::string& path) {
+                    const std::vector<rotor::RootLocusPoint>& qs, const std::vector<double>& sweep,
+                    const std::string& title, const std::string& path) {
   LinePlot plot;
   plot.title = title;
+  if (!sweep.empty()) {
+    plot.note = fmt::format(
+        "arrows point the way C_T/sigma grows ({:g} to {:g}); labels at the highest C_T/sigma; "
+        "axial mode a1 (~19/rev) not drawn",
+        sweep.front(), sweep.back());
+  }
   plot.x_label = "real part [1/rev]";
   plot.y_label = "imaginary part [1/rev]";
+  plot.clip_id = "locus-area";
   const char* colors[7] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728",
                            "#9467bd", "#8c564b", "#e377c2"};
+  double im_max = 0.0;
   for (int k = 0; k < 7; ++k) {  // the axial mode (~19/rev) stays in the tables
     for (int which = 0; which < 2; ++which) {
       const auto& points = which == 0 ? rfa : qs;
@@ -62,11 +71,14 @@ void WriteRootLocus(const std::vector<rotor::RootLocusPoint>& rfa,
       s.color = colors[k];
       s.dashed = which == 1;
       s.markers = which == 0;
+      s.arrow = which == 0;
+      s.css_class = which == 0 ? "locus-rfa" : "locus-qs";
       for (const auto& p : points) {
         const rotor::StabilityMode* m = p.summary.Find(kModes[k]);
         if (m == nullptr || !m->identified) continue;
         s.x.push_back(m->eigenvalue.real());
         s.y.push_back(m->eigenvalue.imag());
+        im_max = std::max(im_max, m->eigenvalue.imag());
       }
       if (!s.x.empty()) {
         s.end_label = which == 0 ? kModes[k] : "";
@@ -74,16 +86,16 @@ void WriteRootLocus(const std::vector<rotor::RootLocusPoint>& rfa,
       }
     }
   }
+  plot.y_min = 0.0;
+  plot.y_max = im_max > 0.0 ? 1.08 * im_max : 10.0;
   PlotSeries boundary;
   boundary.name = "Re = -0.01 (Eq. 7.9)";
   boundary.x = {-0.01, -0.01};
-  boundary.y = {0.0, 10.0};
+  boundary.y = {0.0, plot.y_max};
   boundary.color = "#404040";
   boundary.dashed = true;
   boundary.line_width = 1.0;
   plot.series.push_back(boundary);
-  plot.y_min = 0.0;
-  plot.y_max = 10.0;
   WriteSvgFile(plot, path);
 }
 
@@ -236,11 +248,12 @@ int RunBladeStability(const BladeStabilityArgs& args, std::ostream& out) {
     }
   }
   if (!args.plot_path.empty()) {
-    WriteRootLocus(
-        locus_rfa, locus_qs,
-        fmt::format("Hover root locus, configuration {}, {}, {}: C_T/sigma {}", study.configuration,
-                    rotor::ToString(variant), args.design, sweep_text),
-        args.plot_path);
+    WriteRootLocus(locus_rfa, locus_qs, sweep,
+                   fmt::format("Hover root locus, configuration {}, {}, {} design, C_T/sigma "
+                               "{:g} to {:g} in {} steps",
+                               study.configuration, rotor::ToString(variant), args.design,
+                               sweep.front(), sweep.back(), sweep.size() - 1),
+                   args.plot_path);
     if (!args.json) out << "root locus written to " << args.plot_path << "\n";
   }
   return ok ? 0 : 1;

@@ -26,6 +26,7 @@ const std::vector<CommandEntry>& CommandTable() {
       {"predict", "predict with a stored fit at the points of a CSV file", SetupPredict},
       {"optimize", "one-shot optimization of fitted surrogates; enqueue the optima", SetupOptimize},
       {"gsa", "Sobol' sensitivity indices of a fit; eliminate and refit", SetupGsa},
+      {"report", "a study's self-contained HTML report (plots, tables, brushing)", SetupReport},
   };
   return kCommands;
 }

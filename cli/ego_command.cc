@@ -3,16 +3,20 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "app/ego_convergence.h"
 #include "app/ego_driver.h"
 #include "app/ego_status.h"
 #include "app/stop_request.h"
 #include "app/worker_loop.h"
 #include "cli/command_table.h"
+#include "cli/common_options.h"
 #include "cli/option_range.h"
+#include "cli/report/convergence_plot.h"
 #include "cli/table_output.h"
 #include "engine/core/errors.h"
 
@@ -31,21 +35,24 @@ nlohmann::ordered_json SummaryJson(const app::EgoRunSummary& s) {
             {"evaluation_id", s.best_evaluation},
             {"percent_below_baseline", below}};
   }
-  return {
-      {"study", s.study},
-      {"run", s.ordinal},
-      {"iterations", s.iterations},
-      {"stop_reason", s.interrupted_by ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(s.stop_reason)},
-      {"stop_message", s.interrupted_by ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(s.stop_message)},
-      {"interrupted_by", s.interrupted_by ? nlohmann::ordered_json(app::SignalName(s.interrupted_by))
-                                          : nlohmann::ordered_json(nullptr)},
-      {"resume_command", s.interrupted_by ? nlohmann::ordered_json("rotorstudy ego resume " + s.study)
-                                          : nlohmann::ordered_json(nullptr)},
-      {"pareto", s.pareto},
-      {"hypervolume", s.hypervolume && std::isfinite(*s.hypervolume)
-                          ? nlohmann::ordered_json(*s.hypervolume)
-                          : nlohmann::ordered_json(nullptr)},
-      {"best", best}};
+  return {{"study", s.study},
+          {"run", s.ordinal},
+          {"iterations", s.iterations},
+          {"stop_reason", s.interrupted_by ? nlohmann::ordered_json(nullptr)
+                                           : nlohmann::ordered_json(s.stop_reason)},
+          {"stop_message", s.interrupted_by ? nlohmann::ordered_json(nullptr)
+                                            : nlohmann::ordered_json(s.stop_message)},
+          {"interrupted_by", s.interrupted_by
+                                 ? nlohmann::ordered_json(app::SignalName(s.interrupted_by))
+                                 : nlohmann::ordered_json(nullptr)},
+          {"resume_command", s.interrupted_by
+                                 ? nlohmann::ordered_json("rotorstudy ego resume " + s.study)
+                                 : nlohmann::ordered_json(nullptr)},
+          {"pareto", s.pareto},
+          {"hypervolume", s.hypervolume && std::isfinite(*s.hypervolume)
+                              ? nlohmann::ordered_json(*s.hypervolume)
+                              : nlohmann::ordered_json(nullptr)},
+          {"best", best}};
 }
 
 int RunEgo(const GlobalOptions& options, app::EgoDriverOptions args, bool json) {
@@ -88,8 +95,16 @@ int RunEgo(const GlobalOptions& options, app::EgoDriverOptions args, bool json) 
   return 0;
 }
 
-void Status(const GlobalOptions& options, const std::string& name, bool json) {
+void Status(const GlobalOptions& options, const std::string& name, bool json,
+            const std::string& plot) {
+  RequireSvgPlotFile(plot);
   const app::EgoStatus status = app::LoadEgoStatus(options.db_path, name);
+  if (!plot.empty()) {
+    const std::string svg = RenderConvergenceSvg(app::LoadEgoConvergence(options.db_path, name));
+    std::ofstream out(plot, std::ios::binary);
+    if (!(out << svg)) throw InputError(fmt::format("cannot write the plot file '{}'", plot));
+    if (!json && !options.quiet) std::cerr << "convergence plot written to " << plot << "\n";
+  }
   const auto& study = status.study;
   const auto& runs = status.runs;
   TablePrinter table({"run", "iteration", "state", "w", "batch", "best_before", "best_value",
@@ -106,8 +121,8 @@ void Status(const GlobalOptions& options, const std::string& name, bool json) {
       return x && std::isfinite(*x) ? nlohmann::ordered_json(*x) : nlohmann::ordered_json(nullptr);
     };
     nlohmann::ordered_json out = {{"study", study.name},
-                          {"runs", nlohmann::ordered_json::array()},
-                          {"iterations", nlohmann::ordered_json::array()}};
+                                  {"runs", nlohmann::ordered_json::array()},
+                                  {"iterations", nlohmann::ordered_json::array()}};
     for (std::size_t i = 0; i < runs.size(); ++i) {
       const bool interrupted = status.progress[i] == app::EgoRunProgress::kInterrupted;
       out["runs"].push_back(
@@ -119,23 +134,24 @@ void Status(const GlobalOptions& options, const std::string& name, bool json) {
            {"driver", status.progress[i] == app::EgoRunProgress::kRunning
                           ? nlohmann::ordered_json(status.driver)
                           : nlohmann::ordered_json(nullptr)},
-           {"resume_command", interrupted ? nlohmann::ordered_json("rotorstudy ego resume " + study.name)
-                                          : nlohmann::ordered_json(nullptr)}});
+           {"resume_command", interrupted
+                                  ? nlohmann::ordered_json("rotorstudy ego resume " + study.name)
+                                  : nlohmann::ordered_json(nullptr)}});
     }
     for (const app::EgoProgressRow& r : status.iterations) {
-      out["iterations"].push_back(
-          {{"run", r.run},
-           {"iteration", r.iteration},
-           {"state", r.state},
-           {"w", number(r.w)},
-           {"batch", r.batch_size},
-           {"best_before", number(r.best_before)},
-           {"best_value", number(r.best_value)},
-           {"improved", r.improved ? nlohmann::ordered_json(*r.improved) : nlohmann::ordered_json(nullptr)},
-           {"max_expected_improvement", number(r.max_expected_improvement)},
-           {"done", r.done},
-           {"failed", r.failed},
-           {"status", r.proposal_status}});
+      out["iterations"].push_back({{"run", r.run},
+                                   {"iteration", r.iteration},
+                                   {"state", r.state},
+                                   {"w", number(r.w)},
+                                   {"batch", r.batch_size},
+                                   {"best_before", number(r.best_before)},
+                                   {"best_value", number(r.best_value)},
+                                   {"improved", r.improved ? nlohmann::ordered_json(*r.improved)
+                                                           : nlohmann::ordered_json(nullptr)},
+                                   {"max_expected_improvement", number(r.max_expected_improvement)},
+                                   {"done", r.done},
+                                   {"failed", r.failed},
+                                   {"status", r.proposal_status}});
     }
     std::cout << out.dump() << "\n";
     return;
@@ -207,7 +223,11 @@ void SetupEgo(CLI::App& command, GlobalOptions& options) {
   auto json = std::make_shared<bool>(false);
   status->add_option("name", *name, "study name")->required();
   status->add_flag("--json", *json, "JSON output");
-  status->callback([&options, name, json] { Status(options, *name, *json); });
+  auto plot = std::make_shared<std::string>();
+  status->add_option("--plot", *plot,
+                     "write the convergence plot (best feasible value, w and the largest "
+                     "criterion against designs evaluated) as SVG");
+  status->callback([&options, name, json, plot] { Status(options, *name, *json, *plot); });
 }
 
 }  // namespace rotorstudy::cli

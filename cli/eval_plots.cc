@@ -42,6 +42,21 @@ std::string Diverging(double t) {
   return fmt::format("#{:02x}{:02x}{:02x}", r, g, b);
 }
 
+std::string Escape(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '&')
+      out += "&amp;";
+    else if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else
+      out += c;
+  }
+  return out;
+}
+
 void WriteText(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
   if (!out) throw InputError(fmt::format("cannot write the plot '{}'", path));
@@ -54,8 +69,9 @@ std::string RenderDiskSvg(const std::vector<double>& psi_deg,
                           const std::vector<double>& r_over_radius,
                           const std::vector<std::vector<double>>& values, const std::string& title,
                           const std::string& units) {
-  const int width = 620, height = 560;
-  const double cx = 270.0, cy = 290.0, scale = 230.0;
+  // The disk at the left, its azimuth labels around it, the colour bar clear of them at the right.
+  const int width = 780, height = 580;
+  const double cx = 330.0, cy = 300.0, scale = 230.0;
   double vmin = INFINITY, vmax = -INFINITY;
   for (const auto& row : values) {
     for (double v : row) {
@@ -66,17 +82,17 @@ std::string RenderDiskSvg(const std::vector<double>& psi_deg,
     }
   }
   if (!std::isfinite(vmin)) vmin = vmax = 0.0;
-  // Symmetric about zero when the data change sign, else from the minimum to the maximum.
-  double lo = vmin, hi = vmax;
-  if (vmin < 0.0 && vmax > 0.0) hi = std::max(-vmin, vmax), lo = -hi;
-  if (hi <= lo) hi = lo + 1.0;
-  auto colour = [&](double v) { return Diverging(2.0 * (v - lo) / (hi - lo) - 1.0); };
+  // White is zero: the colour scales by the largest magnitude; the bar spans the data and zero.
+  const double magnitude = std::max({std::abs(vmin), std::abs(vmax), 1e-300});
+  const double lo = std::min(vmin, 0.0),
+               hi = std::max(vmax, 0.0) > lo ? std::max(vmax, 0.0) : lo + 1.0;
+  auto colour = [&](double v) { return Diverging(v / magnitude); };
   std::string svg = fmt::format(
       "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\" viewBox=\"0 0 {} {}\" "
       "font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" "
-      "fill=\"white\"/>\n<text x=\"{}\" y=\"24\" text-anchor=\"middle\" "
+      "fill=\"white\"/>\n<text class=\"title\" x=\"{}\" y=\"24\" text-anchor=\"middle\" "
       "font-size=\"14\">{}</text>\n",
-      width, height, width, height, width / 2, title);
+      width, height, width, height, width / 2, Escape(title));
   const std::size_t nj = psi_deg.size(), ni = r_over_radius.size();
   const double dpsi = nj > 1 ? (psi_deg[1] - psi_deg[0]) : 360.0;
   auto point = [&](double r, double psi) {
@@ -103,31 +119,43 @@ std::string RenderDiskSvg(const std::vector<double>& psi_deg,
     }
   }
   svg += fmt::format(
-      "<circle cx=\"{}\" cy=\"{}\" r=\"{}\" fill=\"none\" stroke=\"#404040\"/>\n"
-      "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">ψ = 0° (aft)</text>\n"
-      "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">ψ = 180° (front)</text>\n"
-      "<text x=\"{}\" y=\"{}\" text-anchor=\"start\">90° advancing</text>\n",
-      cx, cy, scale, cx, cy + scale + 18, cx, cy - scale - 8, cx + scale + 4, cy + 4);
-  // Colour bar.
-  const double bx = 540, by = 70, bh = 400, bw = 18;
+      "<circle class=\"rim\" cx=\"{}\" cy=\"{}\" r=\"{}\" fill=\"none\" stroke=\"#404040\"/>\n"
+      "<text class=\"azimuth\" x=\"{}\" y=\"{}\" text-anchor=\"middle\">ψ = 0° (aft)</text>\n"
+      "<text class=\"azimuth\" x=\"{}\" y=\"{}\" text-anchor=\"middle\">ψ = 180° (front)</text>\n"
+      "<text class=\"azimuth\" x=\"{}\" y=\"{}\" text-anchor=\"start\">90° advancing</text>\n"
+      "<text class=\"azimuth\" x=\"{}\" y=\"{}\" text-anchor=\"end\">270° retreating</text>\n",
+      cx, cy, scale, cx, cy + scale + 18, cx, cy - scale - 8, cx + scale + 6, cy + 4,
+      cx - scale - 6, cy + 4);
+  // Colour bar, right of the "90° advancing" label (which ends near cx + scale + 95).
+  const double bx = 690, by = 80, bh = 400, bw = 18;
   for (int k = 0; k < 100; ++k) {
     const double v = hi - (hi - lo) * (k + 0.5) / 100.0;
-    svg += fmt::format("<rect x=\"{}\" y=\"{:.2f}\" width=\"{}\" height=\"{:.2f}\" fill=\"{}\"/>\n",
-                       bx, by + bh * k / 100.0, bw, bh / 100.0 + 0.5, colour(v));
+    svg += fmt::format(
+        "<rect class=\"colour-bar\" x=\"{}\" y=\"{:.2f}\" width=\"{}\" height=\"{:.2f}\" "
+        "fill=\"{}\"/>\n",
+        bx, by + bh * k / 100.0, bw, bh / 100.0 + 0.5, colour(v));
   }
   for (int k = 0; k <= 4; ++k) {
     const double v = hi - (hi - lo) * k / 4.0;
-    svg += fmt::format("<text x=\"{}\" y=\"{:.1f}\">{:.3g}</text>\n", bx + bw + 4,
-                       by + bh * k / 4.0 + 4, v);
+    svg +=
+        fmt::format("<text class=\"bar-tick\" x=\"{}\" y=\"{:.1f}\">{:.3g}</text>\n", bx + bw + 4,
+                    by + bh * k / 4.0 + 4, std::abs(v) < 1e-12 * magnitude ? 0.0 : v);
   }
-  svg += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>\n</svg>\n", bx + 9,
-                     by - 10, units);
+  if (lo < 0.0 && hi > 0.0) {  // mark zero (white) on the bar
+    const double y0 = by + bh * hi / (hi - lo);
+    svg += fmt::format(
+        "<line class=\"bar-zero\" x1=\"{}\" y1=\"{:.1f}\" x2=\"{}\" y2=\"{:.1f}\" "
+        "stroke=\"#404040\"/>\n",
+        bx - 3, y0, bx + bw, y0);
+  }
+  svg += fmt::format(
+      "<text class=\"units\" x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>\n</svg>\n", bx + 9,
+      by - 12, Escape(units));
   return svg;
 }
 
-std::vector<std::string> WriteEvaluationPlots(const std::string& detail_json,
-                                              const std::string& directory,
-                                              const std::string& title) {
+std::vector<std::pair<std::string, std::string>> RenderEvaluationPlots(
+    const std::string& detail_json, const std::string& title) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(detail_json);
@@ -135,10 +163,7 @@ std::vector<std::string> WriteEvaluationPlots(const std::string& detail_json,
     throw InputError(fmt::format("evaluation detail is not JSON: {}", e.what()));
   }
   if (!j.contains("histories") || !j.contains("disk")) return {};
-  std::error_code ec;
-  std::filesystem::create_directories(directory, ec);
-  if (ec) throw InputError(fmt::format("cannot create the plot directory '{}'", directory));
-  std::vector<std::string> written;
+  std::vector<std::pair<std::string, std::string>> plots;
   const nlohmann::json& h = j["histories"];
   const std::vector<double> psi = Numbers(h["psi_deg"]);
   auto history = [&](const std::vector<std::pair<const char*, const char*>>& channels, double unit,
@@ -150,11 +175,13 @@ std::vector<std::string> WriteEvaluationPlots(const std::string& detail_json,
     plot.y_label = y_label;
     plot.x_min = 0.0;
     plot.x_max = 360.0;
+    plot.clip_id = name.substr(0, name.find('.')) + "-area";
     for (const auto& [key, label] : channels) {
       PlotSeries s;
       s.name = label;
       s.x = psi;
       s.y = Numbers(h[key]);
+      s.css_class = "history";
       double mean = 0.0;
       if (remove_mean && !s.y.empty()) {
         for (double v : s.y) mean += v;
@@ -163,9 +190,7 @@ std::vector<std::string> WriteEvaluationPlots(const std::string& detail_json,
       for (double& v : s.y) v = (v - mean) / unit;
       plot.series.push_back(std::move(s));
     }
-    const std::string path = (std::filesystem::path(directory) / name).string();
-    WriteSvgFile(plot, path);
-    written.push_back(path);
+    plots.emplace_back(name, RenderSvg(plot));
   };
   history({{"hub_fx_n", "F_X"}, {"hub_fy_n", "F_Y"}, {"hub_fz_n", "F_Z"}}, 1e3,
           "hub force minus mean [kN]", "hub_forces.svg", "vibratory hub forces (fixed frame)",
@@ -183,14 +208,29 @@ std::vector<std::string> WriteEvaluationPlots(const std::string& detail_json,
     for (const auto& row : d[key]) g.push_back(Numbers(row));
     return g;
   };
-  const std::string alpha_path = (std::filesystem::path(directory) / "disk_alpha.svg").string();
-  WriteText(alpha_path, RenderDiskSvg(disk_psi, radius, grid("alpha_deg"),
-                                      title + ": angle of attack W0/U_T", "alpha [deg]"));
-  written.push_back(alpha_path);
-  const std::string inflow_path = (std::filesystem::path(directory) / "disk_inflow.svg").string();
-  WriteText(inflow_path, RenderDiskSvg(disk_psi, radius, grid("inflow_ratio"),
-                                       title + ": inflow ratio (positive down)", "lambda"));
-  written.push_back(inflow_path);
+  plots.emplace_back("disk_alpha.svg",
+                     RenderDiskSvg(disk_psi, radius, grid("alpha_deg"),
+                                   title + ": angle of attack W0/U_T", "alpha [deg]"));
+  plots.emplace_back("disk_inflow.svg",
+                     RenderDiskSvg(disk_psi, radius, grid("inflow_ratio"),
+                                   title + ": inflow ratio (positive down)", "lambda [-]"));
+  return plots;
+}
+
+std::vector<std::string> WriteEvaluationPlots(const std::string& detail_json,
+                                              const std::string& directory,
+                                              const std::string& title) {
+  const auto plots = RenderEvaluationPlots(detail_json, title);
+  if (plots.empty()) return {};
+  std::error_code ec;
+  std::filesystem::create_directories(directory, ec);
+  if (ec) throw InputError(fmt::format("cannot create the plot directory '{}'", directory));
+  std::vector<std::string> written;
+  for (const auto& [name, svg] : plots) {
+    const std::string path = (std::filesystem::path(directory) / name).string();
+    WriteText(path, svg);
+    written.push_back(path);
+  }
   return written;
 }
 

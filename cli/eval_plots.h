@@ -5,6 +5,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace rotorstudy::cli {
@@ -18,8 +19,13 @@ std::vector<std::string> WriteEvaluationPlots(const std::string& detail_json,
                                               const std::string& directory,
                                               const std::string& title);
 
+// The same plots as (file name, SVG document) pairs; none without forward-flight histories.
+std::vector<std::pair<std::string, std::string>> RenderEvaluationPlots(
+    const std::string& detail_json, const std::string& title);
+
 // The disk plot alone: values[j][i] at azimuth psi_deg[j] (uniformly spaced) and radius
-// r_over_radius[i] (increasing), as coloured annular sectors with a colour bar.
+// r_over_radius[i] (increasing), as coloured annular sectors with a colour bar; the diverging
+// colour map is white at zero whatever the data's range.
 std::string RenderDiskSvg(const std::vector<double>& psi_deg,
                           const std::vector<double>& r_over_radius,
                           const std::vector<std::vector<double>>& values, const std::string& title,

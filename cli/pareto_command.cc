@@ -12,6 +12,7 @@
 #include "cli/command_table.h"
 #include "cli/common_options.h"
 #include "cli/option_range.h"
+#include "cli/pareto_plot.h"
 #include "cli/svg_plot.h"
 #include "cli/table_output.h"
 #include "engine/core/errors.h"
@@ -54,27 +55,7 @@ void Run(const GlobalOptions& options, const ParetoArgs& args) {
   const nlohmann::json reference_json(
       std::vector<double>(out.reference.data(), out.reference.data() + m));
   if (!args.plot.empty()) {
-    LinePlot plot;
-    plot.title = fmt::format("Pareto front of study {} ({} designs, hypervolume {:.4g})",
-                             study.name, set.members.size(), set.hypervolume);
-    plot.x_label = objective_names[0];
-    plot.y_label = objective_names[1];
-    PlotSeries all{"feasible evaluations", {}, {}, "#9aa5b1", false, true, 0.0, ""};
-    for (Eigen::Index r = 0; r < objectives.rows(); ++r) {
-      if (!out.usable[static_cast<std::size_t>(r)]) continue;
-      all.x.push_back(objectives(r, 0));
-      all.y.push_back(objectives(r, 1));
-    }
-    std::vector<int> front = set.members;
-    std::sort(front.begin(), front.end(),
-              [&](int a, int b) { return objectives(a, 0) < objectives(b, 0); });
-    PlotSeries line{"Pareto set", {}, {}, "#c0392b", false, true, 2.0, ""};
-    for (int r : front) {
-      line.x.push_back(objectives(r, 0));
-      line.y.push_back(objectives(r, 1));
-    }
-    plot.series = {all, line};
-    WriteSvgFile(plot, args.plot);
+    WriteSvgFile(ParetoFrontPlot(out), args.plot);
   }
   if (args.json) {
     std::cout << fmt::format(
