@@ -38,7 +38,14 @@ EgoConvergence LoadEgoConvergence(const std::string& db_path, const std::string&
         EgoRunSettings::FromJson(nlohmann::json::parse(run.settings_json));
     c.multi_objective = settings.MultiObjective() && !settings.WeightedSum();
     if (c.multi_objective) {
-      c.value_label = "hypervolume";
+      // Its units are the product of the objectives' units.
+      std::string units;
+      for (const auto& o : settings.objectives) {
+        const std::string u = UnitsOf(out.study, o.output);
+        if (u.empty() || u == "-") continue;
+        units += (units.empty() ? "" : " × ") + u;
+      }
+      c.value_label = "hypervolume [" + (units.empty() ? std::string("-") : units) + "]";
       c.criterion = settings.Ehvi() ? "EHVI" : settings.Parego() ? "ParEGO EI" : "criterion";
     } else if (!settings.objectives.empty()) {
       const std::string units = UnitsOf(out.study, settings.objectives[0].output);

@@ -249,7 +249,7 @@ int RunBladeStability(const BladeStabilityArgs& args, std::ostream& out) {
   }
   if (!args.plot_path.empty()) {
     WriteRootLocus(locus_rfa, locus_qs, sweep,
-                   fmt::format("Hover root locus, configuration {}, {}, {} design, C_T/sigma "
+                   fmt::format("Hover root locus, configuration {}, {}, {}: C_T/sigma "
                                "{:g} to {:g} in {} steps",
                                study.configuration, rotor::ToString(variant), args.design,
                                sweep.front(), sweep.back(), sweep.size() - 1),

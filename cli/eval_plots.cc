@@ -70,8 +70,8 @@ std::string RenderDiskSvg(const std::vector<double>& psi_deg,
                           const std::vector<std::vector<double>>& values, const std::string& title,
                           const std::string& units) {
   // The disk at the left, its azimuth labels around it, the colour bar clear of them at the right.
-  const int width = 780, height = 580;
-  const double cx = 330.0, cy = 300.0, scale = 230.0;
+  const int width = 790, height = 580;
+  const double cx = 345.0, cy = 300.0, scale = 230.0;
   double vmin = INFINITY, vmax = -INFINITY;
   for (const auto& row : values) {
     for (double v : row) {
@@ -127,7 +127,7 @@ std::string RenderDiskSvg(const std::vector<double>& psi_deg,
       cx, cy, scale, cx, cy + scale + 18, cx, cy - scale - 8, cx + scale + 6, cy + 4,
       cx - scale - 6, cy + 4);
   // Colour bar, right of the "90° advancing" label (which ends near cx + scale + 95).
-  const double bx = 690, by = 80, bh = 400, bw = 18;
+  const double bx = 705, by = 80, bh = 400, bw = 18;
   for (int k = 0; k < 100; ++k) {
     const double v = hi - (hi - lo) * (k + 0.5) / 100.0;
     svg += fmt::format(

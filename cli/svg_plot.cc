@@ -79,6 +79,12 @@ double TextWidth(const std::string& text, double font_px) {
   return 0.58 * font_px * static_cast<double>(chars);
 }
 
+// The largest font size up to `size` at which `text` fits in `width` pixels (at least 8).
+double FittingFont(const std::string& text, double size, double width) {
+  const double w = TextWidth(text, size);
+  return w <= width ? size : std::max(8.0, size * width / w);
+}
+
 std::string ClassAttribute(const std::string& css_class) {
   return css_class.empty() ? "" : fmt::format(" class=\"{}\"", Escape(css_class));
 }
@@ -155,14 +161,14 @@ std::string RenderSvg(const LinePlot& plot) {
   if (!plot.title.empty()) {
     svg += fmt::format(
         "<text class=\"title\" x=\"{}\" y=\"24\" text-anchor=\"middle\" "
-        "font-size=\"15\">{}</text>\n",
-        w / 2, Escape(plot.title));
+        "font-size=\"{:.1f}\">{}</text>\n",
+        w / 2, FittingFont(plot.title, 15.0, w - 16), Escape(plot.title));
   }
   if (!plot.note.empty()) {
     svg += fmt::format(
-        "<text class=\"note\" x=\"{}\" y=\"44\" text-anchor=\"middle\" font-size=\"11\" "
+        "<text class=\"note\" x=\"{}\" y=\"44\" text-anchor=\"middle\" font-size=\"{:.1f}\" "
         "fill=\"#555555\">{}</text>\n",
-        w / 2, Escape(plot.note));
+        w / 2, FittingFont(plot.note, 11.0, w - 16), Escape(plot.note));
   }
   // Grid and ticks.
   const std::vector<double> xt = LinearTicks(x0, x1);

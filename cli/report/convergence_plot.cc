@@ -23,7 +23,7 @@ std::string RenderConvergenceSvg(const app::EgoConvergence& c, const std::string
   const int width = 760, panel = 280;
   LinePlot best, weight, criterion;
   best.title = fmt::format("EGO convergence of study {}", c.study.name);
-  best.x_label = "designs evaluated";
+  best.x_label = "designs evaluated [count]";
   weight.x_label = best.x_label;
   criterion.x_label = best.x_label;
   bool positive = true, any_criterion = false;

@@ -167,7 +167,7 @@ std::string Fits(const app::StudyReport& r) {
           true);
   for (const auto& f : r.fits) {
     h += Row({fmt::format("{}", f.id), Escape(f.response), Escape(f.surrogate),
-              Escape(store::ToString(f.kind)), Escape(f.condition), fmt::format("{}", f.n_train),
+              Escape(ToString(f.kind)), Escape(f.condition), fmt::format("{}", f.n_train),
               Num(f.loo.average), Num(f.loo.maximum), Num(f.loo.rmse), Num(f.loo.r_squared),
               Num(f.test.average), Num(f.test.maximum), Num(f.test.r_squared)});
   }

@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "store/report_reads.h"
+#include "app/report_service.h"
 
 namespace rotorstudy::cli {
 

@@ -1,0 +1,268 @@
+#!/usr/bin/env python3
+"""The study report and every plot type, checked in their structure (issue 21 items 1-3).
+
+The studies are made by the real binary (report_fixture.py). Each SVG is parsed as XML and
+checked: the frame and the axis labels with units are there, every marker and every label lies
+inside the document (markers inside the frame), end labels do not cover markers, legend entries
+show their line or marker, and the fixes of issue 21 hold (staircase Pareto front with its
+reference point, root-locus arrows and a readable title, the disk plot's 270° label and colour
+bar clear of the 90° label with white at zero, the fan plot's note on the axial mode). The HTML
+report is checked for its sections and for being self-contained; `report --watch` for rewriting
+until the queue is empty and then exiting.
+"""
+
+import math
+import os
+import pathlib
+import re
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+import xml.etree.ElementTree as ET
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+import report_fixture  # noqa: E402
+
+SVG = "{http://www.w3.org/2000/svg}"
+FILES = {}
+TMP = None
+
+
+def setUpModule():
+    global TMP, FILES
+    TMP = tempfile.TemporaryDirectory(prefix="report_test")
+    FILES = report_fixture.build(pathlib.Path(TMP.name))
+
+
+def tearDownModule():
+    TMP.cleanup()
+
+
+def text_width(text, size):
+    return 0.58 * size * len(text)
+
+
+def font_size(element, default=12.0):
+    return float(element.get("font-size", default))
+
+
+def text_box(t):
+    """(x0, y0, x1, y1) of a <text> from its anchor and an estimated width."""
+    x, y = float(t.get("x")), float(t.get("y"))
+    size = font_size(t)
+    w = text_width("".join(t.itertext()), size)
+    anchor = t.get("text-anchor", "start")
+    x0 = x - w if anchor == "end" else x - w / 2 if anchor == "middle" else x
+    return x0, y - 0.8 * size, x0 + w, y + 0.2 * size
+
+
+def classes(e):
+    return (e.get("class") or "").split()
+
+
+class PlotChecks(unittest.TestCase):
+    def load(self, key):
+        path = FILES[key]
+        self.assertTrue(path.exists(), path)
+        return ET.parse(path).getroot()
+
+    def check_line_plot(self, root, width=None, height=None):
+        """A LinePlot (cli/svg_plot.cc) document or nested panel."""
+        width = width or float(root.get("width"))
+        height = height or float(root.get("height"))
+        frame = [r for r in root.iter(SVG + "rect") if "frame" in classes(r)]
+        self.assertEqual(len(frame), 1, "one frame")
+        f = frame[0]
+        fx, fy = float(f.get("x")), float(f.get("y"))
+        fw, fh = float(f.get("width")), float(f.get("height"))
+        labels = {c: [t for t in root.iter(SVG + "text") if c in classes(t)]
+                  for c in ("x-label", "y-label")}
+        for c, found in labels.items():
+            self.assertEqual(len(found), 1, c)
+            self.assertRegex("".join(found[0].itertext()), r"\[.+\]", f"{c} has units")
+        legend = [g for g in root.iter(SVG + "g") if "legend" in classes(g)]
+        self.assertEqual(len(legend), 1)
+        legend_circles = set(legend[0].iter(SVG + "circle"))
+        markers = []
+        for c in root.iter(SVG + "circle"):
+            if c in legend_circles:
+                continue
+            x, y = float(c.get("cx")), float(c.get("cy"))
+            self.assertTrue(fx - 0.1 <= x <= fx + fw + 0.1 and fy - 0.1 <= y <= fy + fh + 0.1,
+                            f"marker ({x}, {y}) inside the frame")
+            markers.append((x, y))
+        for t in root.iter(SVG + "text"):
+            if t.get("transform"):
+                continue
+            x0, y0, x1, y1 = text_box(t)
+            self.assertTrue(x0 >= -1 and x1 <= width + 1 and y0 >= -1 and y1 <= height + 1,
+                            f"text {''.join(t.itertext())!r} inside the document")
+            if "end-label" in classes(t):
+                self.assertTrue(fx <= x0 and x1 <= fx + fw, "end label inside the frame")
+                for mx, my in markers:
+                    self.assertFalse(x0 < mx < x1 and y0 < my < y1,
+                                     f"end label {''.join(t.itertext())!r} covers a marker")
+        # Every legend entry shows its line or its marker at the height of its text.
+        entries = list(legend[0])
+        names = [e for e in entries if e.tag == SVG + "text"]
+        for name in names:
+            y = float(name.get("y")) - 4
+            shown = [e for e in entries if e.tag in (SVG + "line", SVG + "circle") and
+                     abs(float(e.get("y1", e.get("cy", "nan"))) - y) < 0.5]
+            self.assertTrue(shown, f"legend entry {name.text!r} shows a marker or line")
+        return (fx, fy, fw, fh)
+
+    def test_pareto_front(self):
+        root = self.load("pareto")
+        fx, fy, fw, fh = self.check_line_plot(root)
+        fronts = [p for p in root.iter(SVG + "polyline") if "front" in classes(p)]
+        self.assertEqual(len(fronts), 1)
+        pts = [tuple(map(float, p.split(","))) for p in fronts[0].get("points").split()]
+        self.assertGreater(len(pts), 4)
+        for (x0, y0), (x1, y1) in zip(pts, pts[1:]):
+            self.assertTrue(abs(x0 - x1) < 0.01 or abs(y0 - y1) < 0.01, "staircase steps")
+            self.assertGreaterEqual(x1, x0 - 0.01)
+            self.assertGreaterEqual(y1, y0 - 0.01, "objective 2 falls as objective 1 grows")
+        for x, y in pts:
+            self.assertTrue(fx <= x <= fx + fw and fy <= y <= fy + fh, "front inside the frame")
+        self.assertEqual(len([c for c in root.iter(SVG + "circle")
+                              if "reference" in classes(c)]), 1)
+        note = [t for t in root.iter(SVG + "text") if "note" in classes(t)]
+        self.assertIn("hypervolume", note[0].text)
+
+    def test_convergence(self):
+        for key in ("convergence", "convergence-ehvi"):
+            root = self.load(key)
+            panels = [p for p in root if p.tag == SVG + "svg" and "panel" in classes(p)]
+            self.assertEqual(len(panels), 3, "best, w, largest criterion")
+            for panel in panels:
+                self.check_line_plot(panel, float(panel.get("width")), float(panel.get("height")))
+            best = [p for p in panels[0].iter(SVG + "polyline") if "best" in classes(p)]
+            self.assertTrue(best and len(best[0].get("points").split()) >= 3)
+            y_label = [t for t in panels[0].iter(SVG + "text") if "y-label" in classes(t)][0]
+            if key == "convergence-ehvi":
+                self.assertIn("hypervolume [-]", y_label.text)
+            else:
+                self.assertIn("f [-]", y_label.text)
+
+    def test_fan_plot(self):
+        root = self.load("fan")
+        self.check_line_plot(root)
+        note = [t for t in root.iter(SVG + "text") if "note" in classes(t)]
+        self.assertIn("axial mode a1", note[0].text)
+        self.assertGreaterEqual(len([t for t in root.iter(SVG + "text")
+                                     if "end-label" in classes(t)]), 3, "n/rev labels")
+
+    def test_root_locus(self):
+        root = self.load("root-locus")
+        self.check_line_plot(root)
+        title = [t for t in root.iter(SVG + "text") if "title" in classes(t)][0].text
+        self.assertNotIn(":0.10:", title)
+        self.assertIn("0.01 to 0.1", title)
+        self.assertGreaterEqual(len([p for p in root.iter(SVG + "polygon")
+                                     if "arrow" in classes(p)]), 5, "an arrow per mode")
+        note = [t for t in root.iter(SVG + "text") if "note" in classes(t)][0].text
+        self.assertIn("C_T/sigma grows", note)
+
+    def test_histories(self):
+        for key in ("hub_forces", "hub_moments", "tip_deflection"):
+            root = self.load(key)
+            self.check_line_plot(root)
+            self.assertEqual(len([p for p in root.iter(SVG + "polyline")
+                                  if "history" in classes(p)]), 3, key)
+
+    def test_disk_plots(self):
+        for key in ("disk_alpha", "disk_inflow"):
+            root = self.load(key)
+            width = float(root.get("width"))
+            texts = {"".join(t.itertext()): t for t in root.iter(SVG + "text")}
+            self.assertIn("270° retreating", texts)
+            self.assertIn("90° advancing", texts)
+            for t in root.iter(SVG + "text"):
+                x0, _, x1, _ = text_box(t)
+                self.assertTrue(x0 >= 0 and x1 <= width, f"{t.text!r} inside")
+            advancing = text_box(texts["90° advancing"])
+            bar = [r for r in root.iter(SVG + "rect") if "colour-bar" in classes(r)]
+            self.assertEqual(len(bar), 100)
+            self.assertGreater(min(float(r.get("x")) for r in bar), advancing[2] + 5,
+                               "colour bar clear of the 90° label")
+            # White is zero: the sector colours are white where the value is zero, and the bar's
+            # ticks and colours put zero at white.
+            ticks = [t for t in root.iter(SVG + "text") if "bar-tick" in classes(t)]
+            values = [float(t.text) for t in ticks]
+            lo, hi = min(values), max(values)
+            self.assertLessEqual(lo, 0.0)
+            self.assertGreaterEqual(hi, 0.0)
+            y_top = min(float(r.get("y")) for r in bar)
+            y_bottom = max(float(r.get("y")) + float(r.get("height")) for r in bar) - 0.5
+            zero_y = y_top + (y_bottom - y_top) * hi / (hi - lo)
+            nearest = min(bar, key=lambda r: abs(float(r.get("y")) + 2 - zero_y))
+            rgb = [int(nearest.get("fill")[i:i + 2], 16) for i in (1, 3, 5)]
+            self.assertTrue(all(c >= 235 for c in rgb), f"zero is white, got {rgb}")
+
+
+class ReportChecks(unittest.TestCase):
+    def html(self, study):
+        return FILES[f"report:{study}"].read_text()
+
+    def test_sections_and_self_contained(self):
+        for study in ["branin-ego", "zdt1-ego", "hartmann6", "fast-rotor"]:
+            h = self.html(study)
+            for section in ["summary", "progress", "best", "ego", "designs", "pareto", "fits",
+                            "sensitivity", "rotor", "noise", "hhc"]:
+                self.assertIn(f'<section id="{section}"', h, f"{study}: {section}")
+            # Nothing fetched: no external URL but the SVG namespace, no src/href to a file.
+            urls = set(re.findall(r"https?://[^\s\"'<>]+", h))
+            self.assertLessEqual(urls, {"http://www.w3.org/2000/svg"}, study)
+            self.assertNotRegex(h, r"<(script|img|link|iframe)[^>]*\s(src|href)=")
+            ids = re.findall(r'\sid="([^"]+)"', h)
+            self.assertEqual(len(ids), len(set(ids)), f"{study}: ids are unique")
+            self.assertIn('<svg xmlns="http://www.w3.org/2000/svg" id="pc"', h)
+
+    def test_study_specific_parts(self):
+        branin = self.html("branin-ego")
+        self.assertIn('class="convergence"', branin)
+        self.assertIn("no Pareto front: the study has one objective", branin)
+        self.assertIn("benchmark:branin", branin)  # evaluator identity
+        zdt1 = self.html("zdt1-ego")
+        self.assertIn('class="front"', zdt1)
+        self.assertIn("reference point", zdt1)
+        hartmann = self.html("hartmann6")
+        self.assertIn('class="sobol"', hartmann)
+        self.assertEqual(hartmann.count('class="bar first"'), 6)
+        self.assertIn('<table class="fits">', hartmann)
+        rotor = self.html("fast-rotor")
+        self.assertIn("Fan plot of evaluation", rotor)
+        self.assertIn("vibratory hub forces", rotor)
+        self.assertIn("270° retreating", rotor)
+        self.assertIn("no carpet-plane noise map", rotor)
+        # Units on the parallel-coordinates axes of the rotor's variables.
+        self.assertRegex(rotor, r'class="pc-label"[^>]*>t1_068 \[m\]<')
+
+    def test_watch_rewrites_until_the_queue_is_empty(self):
+        d = pathlib.Path(TMP.name) / "watch"
+        d.mkdir()
+        report_fixture.rs(d, "study", "create", "--spec", report_fixture.BENCH / "branin.toml")
+        report_fixture.rs(d, "sample", "branin", "--olh", "12")
+        out = d / "branin.html"
+        watcher = subprocess.Popen([report_fixture.BINARY, "--db", str(d / "t.db"), "report",
+                                    "branin", "--html", str(out), "--watch", "0.2"],
+                                   stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        deadline = time.monotonic() + 60
+        while not out.exists() and time.monotonic() < deadline:
+            time.sleep(0.05)
+        self.assertIn("<td>12</td><td>12</td><td>0</td><td>0</td>", out.read_text(),
+                      "first report: 12 queued")
+        self.assertIsNone(watcher.poll(), "still watching while evaluations are queued")
+        report_fixture.rs(d, "worker", "--until-idle")
+        _, err = watcher.communicate(timeout=60)
+        self.assertEqual(watcher.returncode, 0, err)
+        self.assertIn("<td>12</td><td>0</td><td>0</td><td>12</td>", out.read_text(),
+                      "last report: 12 done")
+        self.assertGreaterEqual(err.count("written to"), 2)
+
+
+if __name__ == "__main__":
+    unittest.main()
