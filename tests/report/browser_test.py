@@ -183,11 +183,14 @@ class BrowserTest(unittest.TestCase):
         cls.profile.cleanup()
 
     def assert_not_blank(self, what):
-        shot = self.browser.call("Page.captureScreenshot", format="png")
+        # A quarter-scale capture of the viewport: decoding it in Python stays quick.
+        shot = self.browser.call("Page.captureScreenshot", format="png",
+                                 clip={"x": 0, "y": 0, "width": 1280, "height": 900,
+                                       "scale": 0.25})
         width, height, bpp, rows = png_pixels(base64.b64decode(shot["data"]))
         colours, inked, total = set(), 0, 0
-        for row in rows[::4]:
-            for i in range(0, width * bpp, 4 * bpp):
+        for row in rows:
+            for i in range(0, width * bpp, bpp):
                 px = row[i:i + 3]
                 colours.add(px)
                 total += 1
