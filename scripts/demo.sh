@@ -8,7 +8,7 @@
 #
 # Environment:
 #   ROTORSTUDY_DB     the database (default ./rotorstudy.db)
-#   DEMO_OUT          where the CSV and SVG files go (default ./demo-output)
+#   DEMO_OUT          where the CSV, SVG and HTML report files go (default ./demo-output)
 #   BUILD_DIR         the build folder, absolute or relative to the repository (default build)
 #   DEMO_SKIP_SETUP=1 skip the package install and the build, and use the binary in BUILD_DIR
 #                     as it is (the `demo` ctest runs the demo this way on the suite's build)
@@ -123,3 +123,11 @@ rs ego status demo-rotor-ego
 
 step "every study in ${ROTORSTUDY_DB:-rotorstudy.db}"
 rs study list
+
+step "rotorstudy report NAME --html $out/NAME.html   (one self-contained page per study)"
+for study in hartmann6 sphere-command config2-structure branin-ego zdt1-ego demo-rotor-ego; do
+  rs --quiet report "$study" --html "$out/$study.html"
+done
+rs ego status branin-ego --plot "$out/branin_convergence.svg" >/dev/null
+echo "demo: the study reports are in $out/: open $out/<study>.html in a browser (no network needed)"
+ls "$out"/*.html
