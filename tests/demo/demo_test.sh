@@ -62,6 +62,12 @@ check_common() {  # check_common RUN
   grep -q '<svg' "$DEMO_OUT/fan.svg" || fail "run $run: fan.svg is not SVG"
   grep -q '<svg' "$DEMO_OUT/zdt1_front.svg" || fail "run $run: zdt1_front.svg is not SVG"
   head -n 1 "$DEMO_OUT/hartmann6.csv" | grep -q 'x1' || fail "run $run: hartmann6.csv has no header"
+  # The study reports (issue 21 item 6): one page per study, the rotor's with its fan plot.
+  for study in hartmann6 sphere-command config2-structure branin-ego zdt1-ego demo-rotor-ego; do
+    grep -q '<section id="designs"' "$DEMO_OUT/$study.html" || fail "run $run: no report of $study"
+  done
+  grep -q 'Fan plot of evaluation' "$DEMO_OUT/demo-rotor-ego.html" || fail "run $run: rotor report has no fan plot"
+  grep -q 'class="sobol"' "$DEMO_OUT/hartmann6.html" || fail "run $run: hartmann6 report has no Sobol' indices"
   # Every EGO run stopped, for a reason the demo's settings lead to.
   expect "run $run: every EGO run stopped" "SELECT count(*) FROM ego_run WHERE state <> 'stopped'" 0
   local rotor_reasons=max_iterations  # one per EGO run so far
