@@ -79,7 +79,7 @@ std::string RenderSobolSvg(const store::SensitivityRunRecord& run) {
         "<line class=\"threshold\" x1=\"{0:.1f}\" y1=\"{1}\" x2=\"{0:.1f}\" y2=\"{2}\" "
         "stroke=\"#c0392b\" stroke-dasharray=\"5 3\"/><text x=\"{3:.1f}\" y=\"{4}\" "
         "fill=\"#c0392b\">elimination threshold {5:g}</text>\n",
-        px(*run.threshold), top, top + frame_h, px(*run.threshold) + 4, top + 12, *run.threshold);
+        px(*run.threshold), top, top + frame_h, px(*run.threshold) + 4, top - 4, *run.threshold);
   }
   svg += "</svg>\n";
   return svg;

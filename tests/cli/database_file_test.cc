@@ -25,6 +25,7 @@ std::vector<DbCommand> DatabaseCommands(const std::string& points_csv) {
       {{"fits", "branin"}, true},
       {{"predict", "branin", "--fit", "1", "--points", points_csv}, true},
       {{"ego", "status", "branin"}, true},
+      {{"report", "branin", "--html", "report.html"}, true},
       {{"optimize", "branin"}, true},
       {{"optimize", "branin", "--run", "1"}, true},
       {{"sample", "branin", "--olh", "5"}, false},

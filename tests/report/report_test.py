@@ -203,6 +203,52 @@ class PlotChecks(unittest.TestCase):
             self.assertTrue(all(c >= 235 for c in rgb), f"zero is white, got {rgb}")
 
 
+def embedded_svgs(html, section):
+    """The <svg> documents inside <section id="section"> of a report."""
+    start = html.index(f'<section id="{section}"')
+    end = html.index("</section>", start)
+    return [ET.fromstring(m) for m in re.findall(r"<svg xmlns=.*?</svg>\n(?=</div>)",
+                                                  html[start:end], re.S)]
+
+
+class EmbeddedPlotChecks(unittest.TestCase):
+    def test_sobol_bars(self):
+        [root] = embedded_svgs(FILES["report:hartmann6"].read_text(), "sensitivity")
+        frame = [r for r in root.iter(SVG + "rect") if "frame" in classes(r)][0]
+        fx, fw = float(frame.get("x")), float(frame.get("width"))
+        bars = [r for r in root.iter(SVG + "rect") if "bar" in classes(r)]
+        self.assertEqual(len(bars), 12, "S_i and T_i of six inputs")
+        for r in bars:
+            x, w = float(r.get("x")), float(r.get("width"))
+            self.assertTrue(fx - 0.1 <= x and x + w <= fx + fw + 0.1, "bar inside the frame")
+        intervals = [l for l in root.iter(SVG + "line") if "interval" in classes(l)]
+        self.assertEqual(len(intervals), 12)
+        for l in intervals:
+            self.assertLessEqual(float(l.get("x1")), float(l.get("x2")) + 1e-9)
+            self.assertTrue(fx - 0.1 <= float(l.get("x1")) and float(l.get("x2")) <= fx + fw + 0.1)
+        self.assertEqual(len([l for l in root.iter(SVG + "line") if "threshold" in classes(l)]), 1)
+        self.assertIn("[-]", [t for t in root.iter(SVG + "text") if "x-label" in classes(t)][0].text)
+
+    def test_parallel_coordinates(self):
+        html = FILES["report:zdt1-ego"].read_text()
+        [root] = embedded_svgs(html, "designs")
+        width, height = float(root.get("width")), float(root.get("height"))
+        top, bottom = float(root.get("data-top")), float(root.get("data-bottom"))
+        lines = [p for p in root.iter(SVG + "polyline") if "pc-line" in classes(p)]
+        self.assertEqual(len(lines), 36, "one line per done design")
+        axes = [l for l in root.iter(SVG + "line") if "pc-axis" in classes(l)]
+        self.assertEqual(len(axes), 6, "x1..x4, f1, f2")
+        labels = [t.text for t in root.iter(SVG + "text") if "pc-label" in classes(t)]
+        self.assertEqual(labels, ["x1 [-]", "x2 [-]", "x3 [-]", "x4 [-]", "f1 [-]", "f2 [-]"])
+        self.assertEqual(len([r for r in root.iter(SVG + "rect") if "pc-hit" in classes(r)]), 6)
+        for line in lines:
+            self.assertEqual(len(line.get("data-t").split(",")), 6)
+            for point in line.get("points").split():
+                x, y = map(float, point.split(","))
+                self.assertTrue(0 <= x <= width and top - 0.1 <= y <= bottom + 0.1)
+        self.assertTrue(all("feasible" in classes(l) for l in lines), "ZDT1 has no constraint")
+
+
 class ReportChecks(unittest.TestCase):
     def html(self, study):
         return FILES[f"report:{study}"].read_text()
