@@ -5,8 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 
 #include "cli/svg_plot.h"
 #include "engine/core/errors.h"
@@ -35,12 +33,6 @@ std::vector<double> Numbers(const nlohmann::json& j, const char* what) {
   std::vector<double> out;
   for (const auto& v : j) out.push_back(v.is_number() ? v.get<double>() : NAN);
   return out;
-}
-
-void WriteText(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw InputError(fmt::format("cannot write the plot '{}'", path));
-  out << text;
 }
 
 }  // namespace
@@ -179,21 +171,18 @@ std::string RenderCarpetSvg(const std::vector<double>& x, const std::vector<doub
   return s;
 }
 
-std::vector<std::string> WriteNoisePlots(const nlohmann::json& noise, const std::string& directory,
-                                         const std::string& title) {
-  std::vector<std::string> written;
+std::vector<std::pair<std::string, std::string>> RenderNoisePlots(const nlohmann::json& noise,
+                                                                  const std::string& title) {
+  std::vector<std::pair<std::string, std::string>> plots;
   try {
     const nlohmann::json& carpet = noise.at("carpet");
-    const std::string carpet_path =
-        (std::filesystem::path(directory) / "carpet_bvispl.svg").string();
-    WriteText(carpet_path,
-              RenderCarpetSvg(Numbers(carpet.at("x_over_radius"), "x"),
-                              Numbers(carpet.at("y_over_radius"), "y"),
-                              Numbers(carpet.at("bvispl_db"), "levels"),
-                              noise.at("threshold_db").get<double>(),
-                              fmt::format("{}: BVI level on the carpet ({:.2f}R below the hub)",
-                                          title, carpet.at("depth_over_radius").get<double>())));
-    written.push_back(carpet_path);
+    plots.emplace_back(
+        "carpet_bvispl.svg",
+        RenderCarpetSvg(
+            Numbers(carpet.at("x_over_radius"), "x"), Numbers(carpet.at("y_over_radius"), "y"),
+            Numbers(carpet.at("bvispl_db"), "levels"), noise.at("threshold_db").get<double>(),
+            fmt::format("{}: BVI level on the carpet ({:.2f}R below the hub)", title,
+                        carpet.at("depth_over_radius").get<double>())));
     const nlohmann::json& mic = noise.at("microphone");
     LinePlot plot;
     plot.title = fmt::format("{}: pressure at the skid microphone, one revolution", title);
@@ -211,14 +200,11 @@ std::vector<std::string> WriteNoisePlots(const nlohmann::json& noise, const std:
     plot.series.push_back({"total", t, total, "#222222"});
     plot.series.push_back({"loading", t, loading, "#d1495b", true});
     plot.series.push_back({"thickness", t, thickness, "#2e86ab", true});
-    const std::string mic_path =
-        (std::filesystem::path(directory) / "microphone_pressure.svg").string();
-    WriteSvgFile(plot, mic_path);
-    written.push_back(mic_path);
+    plots.emplace_back("microphone_pressure.svg", RenderSvg(plot));
   } catch (const nlohmann::json::exception& e) {
     throw InputError(fmt::format("evaluation detail: malformed noise object: {}", e.what()));
   }
-  return written;
+  return plots;
 }
 
 }  // namespace rotorstudy::cli

@@ -7,14 +7,15 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace rotorstudy::cli {
 
-// Writes carpet_bvispl.svg and microphone_pressure.svg into `directory` (which exists) and
-// returns their paths. Throws InputError for a malformed noise object or unwritable files.
-std::vector<std::string> WriteNoisePlots(const nlohmann::json& noise, const std::string& directory,
-                                         const std::string& title);
+// carpet_bvispl.svg and microphone_pressure.svg as (file name, SVG text). Throws InputError for
+// a malformed noise object.
+std::vector<std::pair<std::string, std::string>> RenderNoisePlots(const nlohmann::json& noise,
+                                                                  const std::string& title);
 
 // The carpet map alone: level_db[iy·n + ix] at (x[ix], y[iy]) in units of R (both increasing,
 // n = x.size() = y.size()), cells coloured on a sequential scale with a colour bar in dB, the
