@@ -14,8 +14,10 @@ namespace {
 
 // A missing file is refused before SQLite could create it (URIs are left to SQLite, which refuses
 // them too without SQLITE_OPEN_CREATE).
+// PostgreSQL URIs name a server, not a file: its database must exist, and the connection says so.
 void RequireExistingFile(const std::string& path) {
   if (path.rfind("file:", 0) == 0) return;
+  if (store::BackendOf(path) == store::Backend::kPostgres) return;
   std::error_code error;
   if (std::filesystem::exists(path, error)) return;
   throw NotFoundError(fmt::format(

@@ -61,9 +61,11 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", fmt::format("rotorstudy {} ({})", rotorstudy::EngineVersion(),
                                                 rotorstudy::BuildId()));
-  CLI::Option* db_option = app.add_option("--db", options.db_path, "SQLite database file")
-                               ->envname("ROTORSTUDY_DB")
-                               ->capture_default_str();
+  CLI::Option* db_option =
+      app.add_option("--db", options.db_path,
+                     "SQLite database file, or a PostgreSQL URI (postgresql://...)")
+          ->envname("ROTORSTUDY_DB")
+          ->capture_default_str();
   // An empty path would be SQLite's throw-away temporary database, and CLI11 ignores an empty
   // ROTORSTUDY_DB (falling back to the default file): both are refused before any command runs.
   app.parse_complete_callback([db_option, &options] {

@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libsundials-dev libsqlite3-dev sqlite3 libnlopt-cxx-dev libfmt-dev libcli11-dev
   nlohmann-json3-dev libtomlplusplus-dev libpagmo-dev libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-pandas
+  libpq-dev postgresql-15
 )
 
 missing=()

@@ -1,4 +1,4 @@
-# The store: SQLite connection, transactions, migrations, repositories. Knows engine value types.
+# The store: SQLite and PostgreSQL connections, transactions, migrations, repositories. Knows engine value types.
 file(GLOB store_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 # Migrations are embedded into the binary: each migrations/NNNN_*.sql becomes a C++ string.
 file(GLOB migration_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/migrations/*.sql)
@@ -16,4 +16,4 @@ add_custom_command(
 add_library(rotorstudy_store STATIC ${store_sources} ${embedded})
 target_include_directories(rotorstudy_store PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rotorstudy_store PUBLIC rotorstudy_engine SQLite::SQLite3
-  nlohmann_json::nlohmann_json PRIVATE rotorstudy_warnings)
+  nlohmann_json::nlohmann_json PRIVATE PkgConfig::LIBPQ rotorstudy_warnings)

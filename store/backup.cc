@@ -81,6 +81,11 @@ class Destination {
 BackupSummary BackupDatabase(Connection& source, const std::string& target,
                              const BackupOptions& options) {
   namespace fs = std::filesystem;
+  if (source.backend() != Backend::kSqlite) {
+    throw InputError(fmt::format(
+        "db backup copies SQLite files; back up the PostgreSQL database '{}' with pg_dump",
+        source.path()));
+  }
   RefuseDatabaseFileTarget(source, target, "backup");
   std::error_code ec;
   const fs::file_status existing = fs::symlink_status(target, ec);
@@ -103,7 +108,7 @@ BackupSummary BackupDatabase(Connection& source, const std::string& target,
   Transaction snapshot(source, TransactionMode::kDeferred);
   source.Prepare("SELECT count(*) FROM sqlite_schema").Run();
 
-  sqlite3_backup* backup = sqlite3_backup_init(dest.raw(), "main", source.raw(), "main");
+  sqlite3_backup* backup = sqlite3_backup_init(dest.raw(), "main", SqliteHandle(source), "main");
   if (backup == nullptr) dest.Fail(sqlite3_extended_errcode(dest.raw()), 0);
   const auto busy_since_reset = [] { return std::chrono::steady_clock::now(); };
   auto busy_since = busy_since_reset();

@@ -46,7 +46,9 @@ bool SameFile(const std::string& a, const std::string& b) {
 }  // namespace
 
 std::vector<std::string> DatabaseFiles(const Connection& connection) {
-  const char* main = sqlite3_db_filename(connection.raw(), "main");
+  sqlite3* db = SqliteHandle(connection);
+  if (db == nullptr) return {};  // a server's files are not the client's
+  const char* main = sqlite3_db_filename(db, "main");
   if (main == nullptr || *main == '\0') return {};
   const std::string path = main;
   return {path, path + "-wal", path + "-shm", path + "-journal"};

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/core/errors.h"
+#include "store/dialect.h"
 #include "store/fault_injection.h"
 #include "store/sql_util.h"
 #include "store/views.h"
@@ -112,12 +113,7 @@ int NextOptimizationOrdinal(Connection& connection, std::int64_t study_id) {
 
 void RefreshOptimizationView(Connection& connection) {
   const std::string sql = OptimizationViewSql(ResultOutputColumns(connection));
-  Statement current =
-      connection.Prepare("SELECT sql FROM sqlite_schema WHERE type = 'view' AND name = ?");
-  current.Bind(1, "v_optimization");
-  const bool same = current.Step() && current.Text(0) == sql;
-  current.Reset();
-  if (same) return;
+  if (StoredViewSql(connection, "v_optimization") == sql) return;
   connection.Exec("DROP VIEW IF EXISTS v_optimization");
   connection.Exec(sql);
 }
@@ -376,7 +372,8 @@ std::vector<OptimizationRunSummaryRow> ListOptimizationRunSummaries(Connection& 
   Statement s = connection.Prepare(
       "SELECT o.optimization_run_id, o.ordinal, o.method, (SELECT group_concat(fit_id, ',') FROM "
       "(SELECT fit_id FROM optimization_candidate k WHERE k.optimization_run_id = "
-      "o.optimization_run_id ORDER BY position)), (SELECT count(*) FROM optimization_constraint c "
+      "o.optimization_run_id ORDER BY position) AS k0), (SELECT count(*) FROM "
+      "optimization_constraint c "
       "WHERE c.optimization_run_id = o.optimization_run_id), (SELECT count(*) FROM "
       "optimization_candidate k JOIN evaluation e USING (evaluation_id) WHERE "
       "k.optimization_run_id = o.optimization_run_id AND e.status = 2), strftime('%Y-%m-%dT%H:%M:"

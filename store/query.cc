@@ -10,7 +10,9 @@
 #include <string>
 
 #include "engine/core/errors.h"
+#include "store/postgres_query.h"
 #include "store/schema.h"
+#include "store/sqlite.h"
 #include "store/views.h"
 
 namespace rotorstudy::store {
@@ -114,9 +116,12 @@ class ProgressHandlerScope {
  public:
   ProgressHandlerScope(Connection& connection, StepClock* clock) : connection_(connection) {
     // Every 1000 virtual machine instructions: microseconds apart, and a clock read is ~20 ns.
-    if (clock != nullptr) sqlite3_progress_handler(connection_.raw(), 1000, OnProgress, clock);
+    if (clock != nullptr)
+      sqlite3_progress_handler(SqliteHandle(connection_), 1000, OnProgress, clock);
   }
-  ~ProgressHandlerScope() { sqlite3_progress_handler(connection_.raw(), 0, nullptr, nullptr); }
+  ~ProgressHandlerScope() {
+    sqlite3_progress_handler(SqliteHandle(connection_), 0, nullptr, nullptr);
+  }
   ProgressHandlerScope(const ProgressHandlerScope&) = delete;
   ProgressHandlerScope& operator=(const ProgressHandlerScope&) = delete;
 
@@ -127,11 +132,12 @@ class ProgressHandlerScope {
 }  // namespace
 
 Connection OpenReadOnlyForQuery(const std::string& path, const std::string& study_name) {
+  if (BackendOf(path) == Backend::kPostgres) return OpenPostgresForQuery(path, study_name);
   ConnectionOptions options;
   options.read_only = true;
   Connection connection = Connection::Open(path, options);
   EnsureCurrentSchema(connection);
-  sqlite3* db = connection.raw();
+  sqlite3* db = SqliteHandle(connection);
   sqlite3_db_config(db, SQLITE_DBCONFIG_ENABLE_LOAD_EXTENSION, 0, nullptr);
   sqlite3_db_config(db, SQLITE_DBCONFIG_ENABLE_FTS3_TOKENIZER, 0, nullptr);
   sqlite3_db_config(db, SQLITE_DBCONFIG_DEFENSIVE, 1, nullptr);
@@ -150,11 +156,14 @@ Connection OpenReadOnlyForQuery(const std::string& path, const std::string& stud
 
 std::vector<std::string> RunQuery(Connection& connection, const std::string& sql,
                                   const RowCallback& on_row, const QueryOptions& options) {
+  if (connection.backend() == Backend::kPostgres) {
+    return RunPostgresQuery(connection, sql, on_row, options.timeout_s);
+  }
   sqlite3_stmt* raw = nullptr;
   const char* tail = nullptr;
   authorizer_state.denied_function.clear();
-  const int rc =
-      sqlite3_prepare_v2(connection.raw(), sql.c_str(), static_cast<int>(sql.size()), &raw, &tail);
+  const int rc = sqlite3_prepare_v2(SqliteHandle(connection), sql.c_str(),
+                                    static_cast<int>(sql.size()), &raw, &tail);
   // (SQLite reports a denied function as SQLITE_ERROR "not authorized to use function".)
   if (rc != SQLITE_OK && !authorizer_state.denied_function.empty()) {
     throw InputError(fmt::format(
@@ -165,13 +174,13 @@ std::vector<std::string> RunQuery(Connection& connection, const std::string& sql
     throw InputError(
         fmt::format("query is read-only: this statement would change the database "
                     "and is refused ({})",
-                    sqlite3_errmsg(connection.raw())));
+                    sqlite3_errmsg(SqliteHandle(connection))));
   }
   if (rc != SQLITE_OK) {
-    throw InputError(fmt::format("query failed: {}", sqlite3_errmsg(connection.raw())));
+    throw InputError(fmt::format("query failed: {}", sqlite3_errmsg(SqliteHandle(connection))));
   }
   if (raw == nullptr) throw InputError("query is empty");
-  Statement statement(connection, raw, true);
+  Statement statement = AdoptSqliteStatement(connection, raw);
   if (tail != nullptr) {
     std::string rest(tail);
     if (rest.find_first_not_of(" \t\r\n;") != std::string::npos) {
@@ -207,16 +216,16 @@ std::vector<std::string> RunQuery(Connection& connection, const std::string& sql
   while (step()) {
     for (int i = 0; i < static_cast<int>(columns.size()); ++i) {
       Cell& cell = row[static_cast<std::size_t>(i)];
-      switch (statement.ColumnType(i)) {
-        case SQLITE_INTEGER:
+      switch (statement.Kind(i)) {
+        case ColumnKind::kInteger:
           cell.type = Cell::Type::kInteger;
           cell.integer = statement.Int(i);
           break;
-        case SQLITE_FLOAT:
+        case ColumnKind::kReal:
           cell.type = Cell::Type::kReal;
           cell.real = statement.Double(i);
           break;
-        case SQLITE_NULL:
+        case ColumnKind::kNull:
           cell.type = Cell::Type::kNull;
           break;
         default:

@@ -12,6 +12,7 @@
 #include "engine/core/errors.h"
 #include "engine/core/seed.h"
 #include "engine/core/version.h"
+#include "store/dialect.h"
 #include "store/fault_injection.h"
 #include "store/sql_util.h"
 #include "store/views.h"
@@ -55,10 +56,11 @@ int ExpireLeasesInTransaction(Connection& connection) {
 // A cheap read that tells whether a claim could find anything, so idle workers do not take the
 // write lock.
 bool AnythingToClaim(Connection& connection, const ClaimRequest& request) {
-  Statement probe = connection.Cached(fmt::format(
-      "SELECT EXISTS (SELECT 1 FROM evaluation WHERE status = 0 AND (?1 IS NULL OR study_id = ?1)) "
-      "OR EXISTS (SELECT 1 FROM evaluation WHERE status = 1 AND lease_expires_at < {})",
-      kNowSql));
+  Statement probe = connection.Cached(
+      fmt::format("SELECT EXISTS (SELECT 1 FROM evaluation WHERE status = 0 AND (CAST(?1 AS "
+                  "BIGINT) IS NULL OR study_id = ?1)) "
+                  "OR EXISTS (SELECT 1 FROM evaluation WHERE status = 1 AND lease_expires_at < {})",
+                  kNowSql));
   probe.Bind(1, request.study_id);
   probe.Step();
   return probe.Int(0) != 0;
@@ -76,7 +78,9 @@ void CloseAttempt(Connection& connection, const Claim& claim, const char* outcom
 
 // Status of the evaluation, read inside the write transaction.
 EvalStatus CurrentStatus(Connection& connection, std::int64_t evaluation_id) {
-  Statement s = connection.Cached("SELECT status FROM evaluation WHERE evaluation_id = ?");
+  Statement s =
+      connection.Cached(std::string("SELECT status FROM evaluation WHERE evaluation_id = ?") +
+                        RowLockClause(connection));
   s.Bind(1, evaluation_id);
   if (!s.Step()) throw NotFoundError(fmt::format("evaluation {} not found", evaluation_id));
   return static_cast<EvalStatus>(s.Int(0));
@@ -181,16 +185,19 @@ std::optional<Claim> ClaimNext(Connection& connection, const ClaimRequest& reque
   WithRetry([&] {
     claim.reset();
     FaultScope scope("claim");
-    Transaction tx(connection);
+    // On PostgreSQL claimers do not serialize: each skips the rows another has locked, and
+    // the outer status test re-checks the row it got (READ COMMITTED re-reads it after a wait).
+    Transaction tx(connection, TransactionMode::kRowLocks);
     ExpireLeasesInTransaction(connection);
     const std::int64_t token = NewClaimToken();
     Statement take = connection.Cached(fmt::format(
         "UPDATE evaluation SET status = 1, worker = ?1, host = ?2, claim_token = ?3, "
         "lease_expires_at = {0} + ?4, attempts = attempts + 1, started_at = {0} "
         "WHERE evaluation_id = (SELECT evaluation_id FROM evaluation WHERE status = 0 AND "
-        "(?5 IS NULL OR study_id = ?5) ORDER BY priority DESC, evaluation_id LIMIT 1) "
-        "RETURNING evaluation_id, study_id, point_id, condition_id, attempts",
-        kNowSql));
+        "(CAST(?5 AS BIGINT) IS NULL OR study_id = ?5) ORDER BY priority DESC, evaluation_id LIMIT "
+        "1{1}) "
+        "AND status = 0 RETURNING evaluation_id, study_id, point_id, condition_id, attempts",
+        kNowSql, ClaimLockClause(connection)));
     take.Bind(1, request.worker).Bind(2, request.host).Bind(3, token).Bind(4, request.lease_s);
     take.Bind(5, request.study_id);
     if (!take.Step()) {
@@ -328,7 +335,7 @@ bool ReleaseAfterStorageFull(Connection& connection, const Claim& claim,
     } catch (const StorageFullError&) {
       if (attempt == 0) {
         try {
-          connection.Exec("PRAGMA wal_checkpoint(PASSIVE)");
+          ReclaimLogSpace(connection);
         } catch (const StoreError&) {
           // Then the second try fails as the first did.
         }
@@ -362,7 +369,7 @@ int CancelEvaluations(Connection& connection, std::int64_t study_id, bool includ
     Statement cancel = connection.Prepare(fmt::format(
         "UPDATE evaluation SET status = 4, finished_at = {}, error = 'cancelled by user', "
         "claim_token = NULL, lease_expires_at = NULL WHERE study_id = ? AND (status = 0 OR "
-        "(? AND status = 1))",
+        "(? <> 0 AND status = 1))",
         kNowSql));
     cancel.Bind(1, study_id).Bind(2, include_running ? 1 : 0);
     cancel.Run();

@@ -5,7 +5,8 @@ namespace rotorstudy::store {
 
 bool AnyOpenEvaluation(Connection& connection, std::optional<std::int64_t> study_id) {
   Statement s = connection.Cached(
-      "SELECT EXISTS (SELECT 1 FROM evaluation WHERE status IN (0, 1) AND (?1 IS NULL OR "
+      "SELECT EXISTS (SELECT 1 FROM evaluation WHERE status IN (0, 1) AND (CAST(?1 AS BIGINT) IS "
+      "NULL OR "
       "study_id = ?1))");
   s.Bind(1, study_id);
   s.Step();
@@ -23,7 +24,8 @@ std::int64_t CountOpenEvaluations(Connection& connection, std::int64_t study_id)
 EvaluationCounts CountEvaluations(Connection& connection, std::optional<std::int64_t> study_id) {
   Statement s = connection.Cached(
       "SELECT count(*), coalesce(sum(status IN (0, 1)), 0), coalesce(sum(status = 2), 0), "
-      "coalesce(sum(status = 3), 0) FROM evaluation WHERE ?1 IS NULL OR study_id = ?1");
+      "coalesce(sum(status = 3), 0) FROM evaluation WHERE CAST(?1 AS BIGINT) IS NULL OR study_id = "
+      "?1");
   s.Bind(1, study_id);
   s.Step();
   return {s.Int(0), s.Int(1), s.Int(2), s.Int(3)};
@@ -34,12 +36,12 @@ QueueStatus LoadQueueStatus(Connection& connection, std::int64_t study_id) {
   Statement counts = connection.Prepare(
       "SELECT count(*), coalesce(sum(status = 0), 0), coalesce(sum(status = 1), 0), "
       "coalesce(sum(status = 2), 0), coalesce(sum(status = 3), 0), coalesce(sum(status = 4), 0), "
-      "coalesce(sum(status = 2 AND cached), 0), "
+      "coalesce(sum(status = 2 AND cached <> 0), 0), "
       // Throughput over the last ten minutes of finished evaluations, in the database's clock.
       "coalesce(sum(status IN (2, 3) AND finished_at > ((julianday('now') - 2440587.5) * 86400.0 "
       "- 600)), 0), min(CASE WHEN status IN (2, 3) AND finished_at > ((julianday('now') - "
       "2440587.5) * 86400.0 - 600) THEN finished_at END), ((julianday('now') - 2440587.5) * "
-      "86400.0), avg(CASE WHEN status = 2 AND NOT cached THEN (SELECT wall_time_s FROM result r "
+      "86400.0), avg(CASE WHEN status = 2 AND cached = 0 THEN (SELECT wall_time_s FROM result r "
       "WHERE r.result_id = evaluation.result_id) END) FROM evaluation WHERE study_id = ?");
   counts.Bind(1, study_id);
   counts.Step();

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "engine/core/errors.h"
+#include "store/dialect.h"
 #include "store/fault_injection.h"
 #include "store/migration_code.h"
 #include "store/migrations.h"
@@ -17,29 +18,27 @@ int LatestSchemaVersion() {
   return migrations.empty() ? 0 : migrations.back().version;
 }
 
-int SchemaVersion(Connection& connection) {
-  Statement version = connection.Prepare("PRAGMA user_version");
-  version.Step();
-  return static_cast<int>(version.Int(0));
-}
+int SchemaVersion(Connection& connection) { return ReadSchemaVersion(connection); }
 
-static bool HasForeignTables(Connection& connection) {
-  Statement tables = connection.Prepare(
-      "SELECT count(*) FROM sqlite_schema WHERE type = 'table' AND name NOT LIKE 'sqlite_%'");
-  tables.Step();
-  return tables.Int(0) > 0;
+static const char* DatabaseKindWords(const Connection& connection) {
+  return connection.backend() == Backend::kSqlite ? "an SQLite database" : "a PostgreSQL database";
+}
+static const char* VersionWords(const Connection& connection) {
+  return connection.backend() == Backend::kSqlite ? "user_version" : "schema version";
 }
 
 // Applies one migration's SQL and the code that goes with it, inside the caller's transaction.
 static void ApplyMigration(Connection& connection, const Migration& migration) {
   try {
-    connection.Exec(migration.sql);
+    const std::string prelude = CompatibilityPrelude(connection.backend());
+    if (!prelude.empty()) connection.Exec(prelude);
+    connection.Exec(MigrationSql(connection.backend(), migration.sql));
     RunMigrationCode(connection, migration.version);
   } catch (const StoreError& e) {
     throw StoreError(fmt::format("migration {} failed: {}", migration.name, e.what()), e.kind(),
                      e.backend_code());
   }
-  connection.Exec(fmt::format("PRAGMA user_version = {}", migration.version));
+  WriteSchemaVersion(connection, migration.version);
 }
 
 // A new, empty file gets the whole schema in one transaction under the write lock, so that a
@@ -67,9 +66,9 @@ UpgradeSummary Upgrade(Connection& connection) {
         connection.path(), summary.from_version, latest));
   }
   if (summary.from_version == 0 && HasForeignTables(connection)) {
-    throw SchemaVersionError(fmt::format(
-        "'{}' is an SQLite database but not a rotorstudy store (user_version 0 with tables)",
-        connection.path()));
+    throw SchemaVersionError(fmt::format("'{}' is {} but not a rotorstudy store ({} 0 with tables)",
+                                         connection.path(), DatabaseKindWords(connection),
+                                         VersionWords(connection)));
   }
   if (summary.from_version == 0 && CreateSchema(connection)) {
     summary.applied = static_cast<int>(EmbeddedMigrations().size());
@@ -119,9 +118,9 @@ void EnsureCurrentSchema(Connection& connection) {
     return;
   }
   if (version == 0) {
-    throw SchemaVersionError(fmt::format(
-        "'{}' is an SQLite database but not a rotorstudy store (user_version 0 with tables)",
-        connection.path()));
+    throw SchemaVersionError(fmt::format("'{}' is {} but not a rotorstudy store ({} 0 with tables)",
+                                         connection.path(), DatabaseKindWords(connection),
+                                         VersionWords(connection)));
   }
   throw SchemaVersionError(fmt::format(
       "database '{}' has schema version {}, older than this rotorstudy (schema {}); run "

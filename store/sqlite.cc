@@ -1,4 +1,4 @@
-// SQLite RAII wrapper; see sqlite.h.
+// The SQLite backend; see sqlite.h.
 #include "store/sqlite.h"
 
 #include <fmt/format.h>
@@ -69,14 +69,14 @@ std::string StorageFullCause(int rc, int system_errno) {
 
 // Busy handler: short, jittered, growing sleeps (50 µs … 20 ms) until the timeout, so that many
 // workers contending for one file neither spin nor wait in SQLite's coarse default steps.
-struct Connection::BusyState {
+struct BusyState {
   int timeout_ms;
   Rng rng;
   double waited_ms = 0.0;
 };
 
 static int JitteredBusyHandler(void* arg, int count) {
-  auto* state = static_cast<Connection::BusyState*>(arg);
+  auto* state = static_cast<BusyState*>(arg);
   if (count == 0) state->waited_ms = 0.0;
   if (state->waited_ms >= state->timeout_ms) return 0;
   const double cap_ms = std::min(20.0, 0.05 * std::pow(1.6, std::min(count, 30)));
@@ -91,48 +91,115 @@ static int JitteredBusyHandler(void* arg, int count) {
 
 // ---------------------------------------------------------------------------------- Statement
 
-Statement::Statement(Connection& connection, sqlite3_stmt* stmt, bool owned)
-    : connection_(&connection), stmt_(stmt), owned_(owned) {}
+class SqliteConnection;
 
-Statement::Statement(Statement&& other) noexcept
-    : connection_(other.connection_), stmt_(other.stmt_), owned_(other.owned_) {
-  other.stmt_ = nullptr;
-}
+class SqliteStatement final : public detail::StatementImpl {
+ public:
+  SqliteStatement(SqliteConnection& connection, sqlite3_stmt* stmt)
+      : connection_(connection), stmt_(stmt) {}
+  ~SqliteStatement() override { sqlite3_finalize(stmt_); }
 
-Statement::~Statement() {
-  if (stmt_ == nullptr) return;
-  if (owned_) {
-    sqlite3_finalize(stmt_);
-  } else {
+  void Bind(int index, double value) override {
+    Check(sqlite3_bind_double(stmt_, index, value), "bind");
+  }
+  void Bind(int index, std::int64_t value) override {
+    Check(sqlite3_bind_int64(stmt_, index, value), "bind");
+  }
+  void Bind(int index, std::string_view value) override {
+    Check(sqlite3_bind_text(stmt_, index, value.data(), static_cast<int>(value.size()),
+                            SQLITE_TRANSIENT),
+          "bind");
+  }
+  void BindNull(int index) override { Check(sqlite3_bind_null(stmt_, index), "bind"); }
+  bool Step() override;
+  void Reset() override {
     sqlite3_reset(stmt_);
     sqlite3_clear_bindings(stmt_);
   }
+  int ColumnCount() const override { return sqlite3_column_count(stmt_); }
+  std::string ColumnName(int column) const override { return sqlite3_column_name(stmt_, column); }
+  ColumnKind Kind(int column) const override {
+    switch (sqlite3_column_type(stmt_, column)) {
+      case SQLITE_INTEGER:
+        return ColumnKind::kInteger;
+      case SQLITE_FLOAT:
+        return ColumnKind::kReal;
+      case SQLITE_TEXT:
+        return ColumnKind::kText;
+      case SQLITE_BLOB:
+        return ColumnKind::kBlob;
+      default:
+        return ColumnKind::kNull;
+    }
+  }
+  std::int64_t Int(int column) const override { return sqlite3_column_int64(stmt_, column); }
+  double Double(int column) const override { return sqlite3_column_double(stmt_, column); }
+  std::string Text(int column) const override {
+    const auto* text = sqlite3_column_text(stmt_, column);
+    if (text == nullptr) return {};
+    return std::string(reinterpret_cast<const char*>(text),
+                       static_cast<std::size_t>(sqlite3_column_bytes(stmt_, column)));
+  }
+  std::string Sql() const override {
+    const char* sql = sqlite3_sql(stmt_);
+    return sql ? sql : "";
+  }
+
+ private:
+  void Check(int rc, const char* what) const;
+  SqliteConnection& connection_;
+  sqlite3_stmt* stmt_;
+};
+
+// --------------------------------------------------------------------------------- Connection
+
+class SqliteConnection final : public detail::ConnectionImpl {
+ public:
+  SqliteConnection(sqlite3* db, std::string path, int busy_timeout_ms)
+      : db_(db), path_(std::move(path)), busy_{busy_timeout_ms, Rng(ProcessSeed())} {
+    sqlite3_busy_handler(db_, JitteredBusyHandler, &busy_);
+  }
+  ~SqliteConnection() override { sqlite3_close_v2(db_); }
+
+  Backend backend() const override { return Backend::kSqlite; }
+  void Exec(std::string_view sql) override;
+  std::unique_ptr<detail::StatementImpl> Prepare(std::string_view sql, bool persistent) override {
+    sqlite3_stmt* stmt = nullptr;
+    const int rc = sqlite3_prepare_v3(db_, sql.data(), static_cast<int>(sql.size()),
+                                      persistent ? SQLITE_PREPARE_PERSISTENT : 0, &stmt, nullptr);
+    Check(rc, sql);
+    if (stmt == nullptr) throw StoreError(fmt::format("empty statement [{}]", sql));
+    return std::make_unique<SqliteStatement>(*this, stmt);
+  }
+  int Changes() const override { return sqlite3_changes(db_); }
+  bool InTransaction() const override { return sqlite3_get_autocommit(db_) == 0; }
+  bool writable() const override { return sqlite3_db_readonly(db_, "main") == 0; }
+  void Begin(TransactionMode mode) override {
+    Exec(mode == TransactionMode::kDeferred ? "BEGIN" : "BEGIN IMMEDIATE");
+  }
+  void Commit() override { Exec("COMMIT"); }
+  void RollbackQuietly() noexcept override {
+    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+  }
+
+  // Throws StoreError with sqlite3_errmsg and the statement text when rc is an error code
+  // (StorageFullError, naming the file and the cause, when the disk or a size limit is full).
+  void Check(int rc, std::string_view what) const;
+  sqlite3* db() const { return db_; }
+  BusyState* busy() { return &busy_; }
+
+ private:
+  void ThrowIfStorageFull(int rc, int call_errno) const;
+  sqlite3* db_;
+  std::string path_;
+  BusyState busy_;
+};
+
+void SqliteStatement::Check(int rc, const char* what) const {
+  if (rc != SQLITE_OK) connection_.Check(rc, fmt::format("{} in: {}", what, Sql()));
 }
 
-void Statement::Check(int rc, const char* what) const {
-  if (rc != SQLITE_OK) connection_->Check(rc, fmt::format("{} in: {}", what, Sql()));
-}
-
-Statement& Statement::Bind(int index, double value) {
-  Check(sqlite3_bind_double(stmt_, index, value), "bind");
-  return *this;
-}
-Statement& Statement::Bind(int index, std::int64_t value) {
-  Check(sqlite3_bind_int64(stmt_, index, value), "bind");
-  return *this;
-}
-Statement& Statement::Bind(int index, std::string_view value) {
-  Check(sqlite3_bind_text(stmt_, index, value.data(), static_cast<int>(value.size()),
-                          SQLITE_TRANSIENT),
-        "bind");
-  return *this;
-}
-Statement& Statement::BindNull(int index) {
-  Check(sqlite3_bind_null(stmt_, index), "bind");
-  return *this;
-}
-
-bool Statement::Step() {
+bool SqliteStatement::Step() {
   // A fault point per statement execution, not per row: only the first step of a run counts.
   if (sqlite3_stmt_busy(stmt_) == 0) MaybeInjectFault(Sql());
   const int rc = sqlite3_step(stmt_);
@@ -142,72 +209,48 @@ bool Statement::Step() {
   const int reset_rc = sqlite3_reset(stmt_);
   const std::string sql = Sql();
   errno = step_errno;
-  connection_->Check(reset_rc != SQLITE_OK ? reset_rc : rc, sql);
+  connection_.Check(reset_rc != SQLITE_OK ? reset_rc : rc, sql);
   return false;
 }
 
-void Statement::Run() {
-  while (Step()) {
+void SqliteConnection::Check(int rc, std::string_view what) const {
+  if (rc == SQLITE_OK || rc == SQLITE_ROW || rc == SQLITE_DONE) return;
+  ThrowIfStorageFull(rc, errno);
+  throw StoreError(fmt::format("sqlite error {} ({}): {} [{}]", rc, sqlite3_errstr(rc),
+                               sqlite3_errmsg(db_), what),
+                   StoreErrorKindOf(rc), rc);
+}
+
+// SQLite 3.40 does not record the errno of a failed WAL write (sqlite3_system_errno stays 0 after
+// an SQLITE_IOERR_WRITE from EFBIG), so the callers pass errno as it was right after the failing
+// sqlite3_* call; the unix VFS leaves it there.
+void SqliteConnection::ThrowIfStorageFull(int rc, int call_errno) const {
+  const int recorded = sqlite3_system_errno(db_);
+  const std::string cause = StorageFullCause(rc, recorded != 0 ? recorded : call_errno);
+  if (cause.empty()) return;
+  const char* file = sqlite3_db_filename(db_, "main");
+  throw StorageFullError(fmt::format("cannot write database '{}': {}",
+                                     file != nullptr && *file != '\0' ? file : path_, cause),
+                         StoreErrorKind::kFull, rc);
+}
+
+void SqliteConnection::Exec(std::string_view sql) {
+  const std::string text(sql);
+  MaybeInjectFault(text);
+  char* error = nullptr;
+  const int rc = sqlite3_exec(db_, text.c_str(), nullptr, nullptr, &error);
+  if (rc != SQLITE_OK) {
+    const int exec_errno = errno;
+    std::string message = error ? error : sqlite3_errstr(rc);
+    sqlite3_free(error);
+    ThrowIfStorageFull(sqlite3_extended_errcode(db_), exec_errno);
+    throw StoreError(fmt::format("sqlite error {} ({}): {} [{}]", rc, sqlite3_errstr(rc), message,
+                                 text.substr(0, 200)),
+                     StoreErrorKindOf(rc), rc);
   }
 }
 
-void Statement::Reset() {
-  sqlite3_reset(stmt_);
-  sqlite3_clear_bindings(stmt_);
-}
-
-int Statement::ColumnCount() const { return sqlite3_column_count(stmt_); }
-std::string Statement::ColumnName(int column) const { return sqlite3_column_name(stmt_, column); }
-bool Statement::IsNull(int column) const {
-  return sqlite3_column_type(stmt_, column) == SQLITE_NULL;
-}
-int Statement::ColumnType(int column) const { return sqlite3_column_type(stmt_, column); }
-std::int64_t Statement::Int(int column) const { return sqlite3_column_int64(stmt_, column); }
-double Statement::Double(int column) const { return sqlite3_column_double(stmt_, column); }
-std::string Statement::Text(int column) const {
-  const auto* text = sqlite3_column_text(stmt_, column);
-  if (text == nullptr) return {};
-  return std::string(reinterpret_cast<const char*>(text),
-                     static_cast<std::size_t>(sqlite3_column_bytes(stmt_, column)));
-}
-std::optional<std::int64_t> Statement::OptionalInt(int column) const {
-  if (IsNull(column)) return std::nullopt;
-  return Int(column);
-}
-std::optional<double> Statement::OptionalDouble(int column) const {
-  if (IsNull(column)) return std::nullopt;
-  return Double(column);
-}
-std::optional<std::string> Statement::OptionalText(int column) const {
-  if (IsNull(column)) return std::nullopt;
-  return Text(column);
-}
-std::string Statement::Sql() const {
-  const char* sql = sqlite3_sql(stmt_);
-  return sql ? sql : "";
-}
-
-// --------------------------------------------------------------------------------- Connection
-
-Connection::Connection(sqlite3* db, std::string path, bool read_only)
-    : db_(db), path_(std::move(path)), read_only_(read_only) {}
-
-Connection::Connection(Connection&& other) noexcept
-    : db_(other.db_),
-      busy_(std::move(other.busy_)),
-      path_(std::move(other.path_)),
-      read_only_(other.read_only_),
-      cache_(std::move(other.cache_)) {
-  other.db_ = nullptr;
-  other.cache_.clear();
-}
-
-Connection::~Connection() {
-  for (auto& [sql, stmt] : cache_) sqlite3_finalize(stmt);
-  if (db_ != nullptr) sqlite3_close_v2(db_);
-}
-
-Connection Connection::Open(const std::string& path, const ConnectionOptions& options) {
+Connection OpenSqlite(const std::string& path, const ConnectionOptions& options) {
   if (path.empty()) throw InputError("the database path is empty");
   sqlite3* db = nullptr;
   int flags = SQLITE_OPEN_NOMUTEX | SQLITE_OPEN_URI;
@@ -228,9 +271,9 @@ Connection Connection::Open(const std::string& path, const ConnectionOptions& op
                      StoreErrorKindOf(rc), rc);
   }
   sqlite3_extended_result_codes(db, 1);
-  Connection connection(db, path, options.read_only);
-  connection.busy_.reset(new BusyState{options.busy_timeout_ms, Rng(ProcessSeed())});
-  sqlite3_busy_handler(db, JitteredBusyHandler, connection.busy_.get());
+  auto impl = std::make_unique<SqliteConnection>(db, path, options.busy_timeout_ms);
+  SqliteConnection& sqlite = *impl;
+  Connection connection(std::move(impl), path, options.read_only);
   connection.Exec("PRAGMA foreign_keys = ON");
   if (!options.read_only) {
     // Switching a new file to WAL needs the exclusive lock; while another connection holds a
@@ -242,8 +285,7 @@ Connection Connection::Open(const std::string& path, const ConnectionOptions& op
         wal.Run();
         break;
       } catch (const StoreError& e) {
-        if (e.kind() != StoreErrorKind::kBusy ||
-            JitteredBusyHandler(connection.busy_.get(), attempt) == 0) {
+        if (e.kind() != StoreErrorKind::kBusy || JitteredBusyHandler(sqlite.busy(), attempt) == 0) {
           throw;
         }
       }
@@ -253,113 +295,14 @@ Connection Connection::Open(const std::string& path, const ConnectionOptions& op
   return connection;
 }
 
-void Connection::Check(int rc, std::string_view what) const {
-  if (rc == SQLITE_OK || rc == SQLITE_ROW || rc == SQLITE_DONE) return;
-  ThrowIfStorageFull(rc, errno);
-  throw StoreError(fmt::format("sqlite error {} ({}): {} [{}]", rc, sqlite3_errstr(rc),
-                               sqlite3_errmsg(db_), what),
-                   StoreErrorKindOf(rc), rc);
+sqlite3* SqliteHandle(const Connection& connection) {
+  if (connection.backend() != Backend::kSqlite) return nullptr;
+  return static_cast<SqliteConnection&>(connection.impl()).db();
 }
 
-// SQLite 3.40 does not record the errno of a failed WAL write (sqlite3_system_errno stays 0 after
-// an SQLITE_IOERR_WRITE from EFBIG), so the callers pass errno as it was right after the failing
-// sqlite3_* call; the unix VFS leaves it there.
-void Connection::ThrowIfStorageFull(int rc, int call_errno) const {
-  const int recorded = sqlite3_system_errno(db_);
-  const std::string cause = StorageFullCause(rc, recorded != 0 ? recorded : call_errno);
-  if (cause.empty()) return;
-  const char* file = sqlite3_db_filename(db_, "main");
-  throw StorageFullError(fmt::format("cannot write database '{}': {}",
-                                     file != nullptr && *file != '\0' ? file : path_, cause),
-                         StoreErrorKind::kFull, rc);
-}
-
-void Connection::Exec(std::string_view sql) {
-  const std::string text(sql);
-  MaybeInjectFault(text);
-  char* error = nullptr;
-  const int rc = sqlite3_exec(db_, text.c_str(), nullptr, nullptr, &error);
-  if (rc != SQLITE_OK) {
-    const int exec_errno = errno;
-    std::string message = error ? error : sqlite3_errstr(rc);
-    sqlite3_free(error);
-    ThrowIfStorageFull(sqlite3_extended_errcode(db_), exec_errno);
-    throw StoreError(fmt::format("sqlite error {} ({}): {} [{}]", rc, sqlite3_errstr(rc), message,
-                                 text.substr(0, 200)),
-                     StoreErrorKindOf(rc), rc);
-  }
-}
-
-Statement Connection::Prepare(std::string_view sql) {
-  sqlite3_stmt* stmt = nullptr;
-  const int rc = sqlite3_prepare_v2(db_, sql.data(), static_cast<int>(sql.size()), &stmt, nullptr);
-  Check(rc, sql);
-  if (stmt == nullptr) throw StoreError(fmt::format("empty statement [{}]", sql));
-  return Statement(*this, stmt, true);
-}
-
-Statement Connection::Cached(const std::string& sql) {
-  auto it = cache_.find(sql);
-  if (it == cache_.end()) {
-    sqlite3_stmt* stmt = nullptr;
-    Check(sqlite3_prepare_v3(db_, sql.c_str(), static_cast<int>(sql.size()),
-                             SQLITE_PREPARE_PERSISTENT, &stmt, nullptr),
-          sql);
-    it = cache_.emplace(sql, stmt).first;
-  }
-  return Statement(*this, it->second, false);
-}
-
-bool Connection::writable() const { return sqlite3_db_readonly(db_, "main") == 0; }
-
-std::int64_t Connection::LastInsertRowId() const { return sqlite3_last_insert_rowid(db_); }
-int Connection::Changes() const { return sqlite3_changes(db_); }
-bool Connection::InTransaction() const { return sqlite3_get_autocommit(db_) == 0; }
-
-// -------------------------------------------------------------------------------- Transaction
-
-Transaction::Transaction(Connection& connection, TransactionMode mode) : connection_(connection) {
-  connection_.Exec(mode == TransactionMode::kImmediate ? "BEGIN IMMEDIATE" : "BEGIN");
-}
-
-Transaction::~Transaction() {
-  if (!done_ && connection_.InTransaction()) {
-    sqlite3_exec(connection_.raw(), "ROLLBACK", nullptr, nullptr, nullptr);
-  }
-}
-
-void Transaction::Commit() {
-  connection_.Exec("COMMIT");
-  done_ = true;
-}
-
-// ------------------------------------------------------------------------------------- Retry
-
-bool IsBusyError(const std::exception& e) {
-  const auto* store_error = dynamic_cast<const StoreError*>(&e);
-  return store_error != nullptr && store_error->kind() == StoreErrorKind::kBusy;
-}
-
-void WithRetry(const std::function<void()>& body, int max_attempts) {
-  Rng rng(ProcessSeed());
-  double backoff_ms = 5.0;
-  for (int attempt = 1;; ++attempt) {
-    try {
-      body();
-      return;
-    } catch (const StoreError& e) {
-      if (!IsBusyError(e) || attempt >= max_attempts) throw;
-      std::this_thread::sleep_for(std::chrono::microseconds(
-          static_cast<long>(1000.0 * backoff_ms * (0.5 + rng.Uniform01()))));
-      backoff_ms = std::min(backoff_ms * 2.0, 1000.0);
-    }
-  }
-}
-
-double DatabaseNow(Connection& connection) {
-  Statement now = connection.Cached("SELECT (julianday('now') - 2440587.5) * 86400.0");
-  now.Step();
-  return now.Double(0);
+Statement AdoptSqliteStatement(Connection& connection, sqlite3_stmt* stmt) {
+  return Statement(
+      std::make_unique<SqliteStatement>(static_cast<SqliteConnection&>(connection.impl()), stmt));
 }
 
 }  // namespace rotorstudy::store

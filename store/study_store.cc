@@ -349,11 +349,13 @@ std::vector<EnqueueOutcome> EnqueueInTransaction(Connection& connection, const S
   Statement insert_evaluation = connection.Cached(fmt::format(
       "INSERT INTO evaluation (study_id, point_id, condition_id, status, priority, origin, "
       "sample_id, max_attempts, queued_at, finished_at, result_id, cached) VALUES "
-      "(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, {0}, CASE WHEN ?9 IS NULL THEN NULL ELSE {0} END, ?9, "
-      "?9 IS NOT NULL) ON CONFLICT (study_id, point_id) DO NOTHING RETURNING evaluation_id",
+      "(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, {0}, CASE WHEN CAST(?9 AS BIGINT) IS NULL THEN NULL ELSE "
+      "{0} END, ?9, "
+      "CAST(?9 IS NOT NULL AS INTEGER)) ON CONFLICT (study_id, point_id) DO NOTHING RETURNING "
+      "evaluation_id",
       kNowSql));
   Statement find_evaluation = connection.Cached(
-      "SELECT evaluation_id, status, result_id IS NOT NULL AND cached FROM evaluation WHERE "
+      "SELECT evaluation_id, status, result_id IS NOT NULL AND cached <> 0 FROM evaluation WHERE "
       "study_id = ? AND point_id = ?");
 
   for (const DesignVector& x : points) {

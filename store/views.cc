@@ -2,12 +2,12 @@
 #include "store/views.h"
 
 #include <fmt/format.h>
-#include <sqlite3.h>
 
 #include <algorithm>
 #include <vector>
 
 #include "engine/core/errors.h"
+#include "store/dialect.h"
 #include "store/sql_util.h"
 
 namespace rotorstudy::store {
@@ -23,6 +23,7 @@ const std::set<std::string>& ResultProvenanceColumns() {
 }
 
 struct StudyColumns {
+  Backend backend = Backend::kSqlite;
   std::int64_t study_id;
   std::string name;
   std::vector<std::string> variables;                 // in design-vector order
@@ -44,19 +45,24 @@ std::string OutputExpression(const std::string& name, bool is_column) {
 // 1 when the result is ok and every constraint margin is <= 0, 0 when one is not, NULL when the
 // evaluation has no successful result.
 std::string FeasibleExpression(const StudyColumns& study) {
-  std::string test = "1";
+  // PostgreSQL has booleans, not SQLite's 0/1: the same test, cast to 0/1 (NULL stays NULL).
+  const bool postgres = study.backend == Backend::kPostgres;
+  std::string test = postgres ? "TRUE" : "1";
   for (const auto& constraint : study.constraints) {
     for (const auto& [name, is_column] : study.outputs) {
       if (name == constraint)
         test += fmt::format(" AND {} <= 0", OutputExpression(name, is_column));
     }
   }
+  if (postgres)
+    return fmt::format("CASE WHEN r.status = 'ok' THEN CAST(({}) AS INTEGER) END", test);
   return fmt::format("CASE WHEN r.status = 'ok' THEN ({}) END", test);
 }
 
 StudyColumns LoadStudyColumns(Connection& connection, std::int64_t study_id,
                               const std::set<std::string>& result_columns) {
   StudyColumns study;
+  study.backend = connection.backend();
   study.study_id = study_id;
   {
     Statement s = connection.Prepare("SELECT name FROM study WHERE study_id = ?");
@@ -140,6 +146,11 @@ std::string EvaluationsViewSql(const StudyColumns& study, const std::string& vie
 std::string BestViewSql(const StudyColumns& study, const std::string& view_name,
                         const std::string& evaluations_view, bool temporary) {
   std::vector<std::string> arms;
+  // PostgreSQL plans on its own: a plain JOIN where SQLite's plan is fixed by CROSS JOIN and
+  // INDEXED BY.
+  const bool postgres = study.backend == Backend::kPostgres;
+  const std::string cross = postgres ? "JOIN" : "CROSS JOIN";
+  const std::string indexed = postgres ? "" : " INDEXED BY evaluation_result";
   for (const std::string& objective : study.objectives) {
     bool is_column = false;
     for (const auto& [name, column] : study.outputs) {
@@ -151,19 +162,21 @@ std::string BestViewSql(const StudyColumns& study, const std::string& view_name,
       std::string best;
       if (is_column) {
         best = fmt::format(
-            "SELECT e.evaluation_id FROM main.result r CROSS JOIN main.evaluation e INDEXED BY "
-            "evaluation_result ON e.result_id = r.result_id WHERE r.status = 'ok' AND r.{2} IS "
+            "SELECT e.evaluation_id FROM main.result r {4} main.evaluation e{5} "
+            "ON e.result_id = r.result_id WHERE r.status = 'ok' AND r.{2} IS "
             "NOT NULL AND e.study_id = {0} AND e.condition_id = {1} AND e.status = 2 AND "
             "coalesce({3}, 0) = 1 ORDER BY r.{2}, e.evaluation_id LIMIT 1",
-            study.study_id, condition_id, QuoteIdentifier(objective), FeasibleExpression(study));
+            study.study_id, condition_id, QuoteIdentifier(objective), FeasibleExpression(study),
+            cross, indexed);
       } else {
         best = fmt::format(
-            "SELECT e.evaluation_id FROM main.result_value bv CROSS JOIN main.result r ON "
-            "r.result_id = bv.result_id CROSS JOIN main.evaluation e INDEXED BY "
-            "evaluation_result ON e.result_id = r.result_id WHERE bv.name = {2} AND r.status = "
+            "SELECT e.evaluation_id FROM main.result_value bv {4} main.result r ON "
+            "r.result_id = bv.result_id {4} main.evaluation e{5} "
+            "ON e.result_id = r.result_id WHERE bv.name = {2} AND r.status = "
             "'ok' AND e.study_id = {0} AND e.condition_id = {1} AND e.status = 2 AND "
             "coalesce({3}, 0) = 1 ORDER BY bv.value, e.evaluation_id LIMIT 1",
-            study.study_id, condition_id, QuoteLiteral(objective), FeasibleExpression(study));
+            study.study_id, condition_id, QuoteLiteral(objective), FeasibleExpression(study), cross,
+            indexed);
       }
       arms.push_back(fmt::format(
           "SELECT {0} AS objective, v.{1} AS value, v.* FROM {2} v WHERE v.evaluation_id = ({3})",
@@ -173,7 +186,7 @@ std::string BestViewSql(const StudyColumns& study, const std::string& view_name,
   }
   if (arms.empty()) {
     // No objective declared: an empty view with the same columns.
-    arms.push_back(fmt::format("SELECT NULL AS objective, NULL AS value, v.* FROM {} v WHERE 0",
+    arms.push_back(fmt::format("SELECT NULL AS objective, NULL AS value, v.* FROM {} v WHERE 1 = 0",
                                QuoteIdentifier(evaluations_view)));
   }
   std::string sql =
@@ -192,11 +205,13 @@ std::vector<std::int64_t> StudyIds(Connection& connection) {
 }
 
 void DropGeneratedViews(Connection& connection, bool only_global) {
-  std::vector<std::string> names;
-  Statement s = connection.Prepare(
-      "SELECT name FROM main.sqlite_schema WHERE type = 'view' AND (name IN ('v_evaluations', "
-      "'v_best') OR name GLOB 'v_evaluations_*' OR name GLOB 'v_best_*')");
-  while (s.Step()) names.push_back(s.Text(0));
+  // The global views first: on PostgreSQL a view cannot be dropped while another uses it.
+  std::vector<std::string> names = {"v_evaluations", "v_best"};
+  for (const std::string& name : ViewNames(connection)) {
+    if (name.rfind("v_evaluations_", 0) == 0 || name.rfind("v_best_", 0) == 0) {
+      names.push_back(name);
+    }
+  }
   for (const auto& name : names) {
     if (only_global && name != "v_evaluations" && name != "v_best") continue;
     connection.Exec(fmt::format("DROP VIEW IF EXISTS main.{}", QuoteIdentifier(name)));
@@ -231,7 +246,7 @@ void CreateGlobalViews(Connection& connection, const std::vector<StudyColumns>& 
       std::string arm = "SELECT NULL AS study";
       for (const auto& lead : leading) arm += ", NULL AS " + lead;
       for (const auto& column : FixedColumnNames()) arm += ", NULL AS " + QuoteIdentifier(column);
-      arms.push_back(arm + " WHERE 0");
+      arms.push_back(arm + " WHERE 1 = 0");
     }
     std::string sql;
     for (std::size_t i = 0; i < arms.size(); ++i) sql += (i == 0 ? "" : "\nUNION ALL\n") + arms[i];
@@ -263,9 +278,26 @@ std::string FoldCase(const std::string& identifier) {
 }
 
 void CheckViewCapacity(Connection& connection, const StudyViewShape& study) {
-  const int max_columns = sqlite3_limit(connection.raw(), SQLITE_LIMIT_COLUMN, -1);
-  const int max_depth = sqlite3_limit(connection.raw(), SQLITE_LIMIT_EXPR_DEPTH, -1);
-  const int max_arms = sqlite3_limit(connection.raw(), SQLITE_LIMIT_COMPOUND_SELECT, -1);
+  const DialectLimits limits = Limits(connection);
+  const int max_columns = limits.max_columns;
+  const int max_depth = limits.max_expression_depth;
+  const int max_arms = limits.max_compound_select;
+  if (limits.max_identifier_bytes > 0) {
+    // PostgreSQL truncates longer identifiers, which would make two names one.
+    std::vector<std::string> identifiers = {"v_evaluations_" + StudySlug(study.name),
+                                            "v_best_" + StudySlug(study.name)};
+    identifiers.insert(identifiers.end(), study.variables.begin(), study.variables.end());
+    identifiers.insert(identifiers.end(), study.outputs.begin(), study.outputs.end());
+    for (const std::string& identifier : identifiers) {
+      if (static_cast<int>(identifier.size()) > limits.max_identifier_bytes) {
+        throw SpecError(fmt::format(
+            "study '{}': the name '{}' is {} bytes, longer than the {} bytes a {} identifier "
+            "holds",
+            study.name, identifier, identifier.size(), limits.max_identifier_bytes,
+            ToString(connection.backend())));
+      }
+    }
+  }
   const long long allowed = max_columns - kViewColumnMargin;
   const long long fixed = static_cast<long long>(FixedColumnNames().size());
   const long long own = static_cast<long long>(study.variables.size() + study.outputs.size());
@@ -335,9 +367,7 @@ std::string StudySlug(const std::string& study_name) {
 
 std::set<std::string> ResultOutputColumns(Connection& connection) {
   std::set<std::string> columns;
-  Statement s = connection.Prepare("SELECT name FROM pragma_table_info('result')");
-  while (s.Step()) {
-    std::string name = s.Text(0);
+  for (std::string& name : TableColumns(connection, "result")) {
     if (!ResultProvenanceColumns().count(name)) columns.insert(std::move(name));
   }
   return columns;

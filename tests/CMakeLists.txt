@@ -1,6 +1,8 @@
 # Tests mirror the source tree. Each directory registers its tests with one line each:
 #   rotorstudy_test(<name> SOURCES <files...> LIBS <targets...> LABELS fast|slow)
 include(GoogleTest)
+# The PostgreSQL server programs the cluster tests start (tests/support/postgres_cluster.h).
+set(ROTORSTUDY_PG_BINDIR "/usr/lib/postgresql/15/bin" CACHE PATH "PostgreSQL server programs")
 function(rotorstudy_test name)
   cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})

@@ -17,3 +17,7 @@ rotorstudy_test(cli_verify_test SOURCES verify_test.cc LIBS rotorstudy_store rot
 foreach(t cli_verify_test cli_usability_test cli_query_limits_test cli_file_safety_test cli_backup_test cli_identity_upgrade_test cli_rotor_study_test cli_study_test cli_database_file_test cli_input_bounds_test cli_names_test cli_workflow_test cli_command_evaluator_test cli_command_process_test cli_fault_injection_test cli_concurrency_test)
   add_dependencies(${t} rotorstudy)
 endforeach()
+# The binary end to end on a real PostgreSQL cluster.
+rotorstudy_test(cli_postgres_test SOURCES postgres_cli_test.cc LIBS rotorstudy_store rotorstudy_engine SQLite::SQLite3 LABELS "cluster;slow")
+target_compile_definitions(cli_postgres_test PRIVATE ROTORSTUDY_PG_BINDIR="${ROTORSTUDY_PG_BINDIR}")
+add_dependencies(cli_postgres_test rotorstudy)

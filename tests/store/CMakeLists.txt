@@ -2,3 +2,7 @@ rotorstudy_test(store_sqlite_test SOURCES sqlite_test.cc LIBS rotorstudy_store r
 rotorstudy_test(store_schema_test SOURCES schema_test.cc LIBS rotorstudy_store rotorstudy_engine SQLite::SQLite3 LABELS fast)
 rotorstudy_test(store_queue_test SOURCES queue_test.cc LIBS rotorstudy_store rotorstudy_engine SQLite::SQLite3 LABELS fast)
 rotorstudy_test(store_views_test SOURCES views_test.cc LIBS rotorstudy_store rotorstudy_engine SQLite::SQLite3 LABELS fast)
+# The store's contract on both backends (a real PostgreSQL cluster started by the test binary).
+rotorstudy_test(store_queue_contract_test SOURCES queue_test.cc LIBS rotorstudy_store rotorstudy_engine SQLite::SQLite3 LABELS "cluster;fast")
+target_compile_definitions(store_queue_contract_test PRIVATE ROTORSTUDY_CONTRACT_POSTGRES
+  ROTORSTUDY_PG_BINDIR="${ROTORSTUDY_PG_BINDIR}")

@@ -1,4 +1,5 @@
-// The queue protocol on a real file: claims, leases, expiry, attempt caps, write-back once,
+// The queue protocol on a real database (an SQLite file; a PostgreSQL cluster in
+// store_queue_contract_test): claims, leases, expiry, attempt caps, write-back once,
 // the identity cache, release, cancel and retry.
 #include "store/queue.h"
 
@@ -26,9 +27,10 @@ Provenance TestProvenance() { return {"test:quadratic:v1", "default", 0.01}; }
 
 }  // namespace
 
-class QueueTest : public StoreTest {};
+class QueueTest : public ContractTest {};
+INSTANTIATE_TEST_SUITE_P(Backends, QueueTest, ::testing::ValuesIn(ContractBackends()), BackendName);
 
-TEST_F(QueueTest, ClaimTakesHighestPriorityThenOldest) {
+TEST_P(QueueTest, ClaimTakesHighestPriorityThenOldest) {
   const StudyRecord study = MakeStudy();
   const DesignSpace& space = study.space;
   EnqueueOptions low;
@@ -45,19 +47,19 @@ TEST_F(QueueTest, ClaimTakesHighestPriorityThenOldest) {
   EXPECT_EQ(second->attempt, 1);
 }
 
-TEST_F(QueueTest, EmptyQueueClaimsNothing) {
+TEST_P(QueueTest, EmptyQueueClaimsNothing) {
   MakeStudy();
   EXPECT_FALSE(ClaimNext(db_, Request()));
 }
 
-TEST_F(QueueTest, WriteBackStoresResultAndStatusTogether) {
+TEST_P(QueueTest, WriteBackStoresResultAndStatusTogether) {
   const StudyRecord study = MakeStudy();
   Enqueue(db_, study, {study.space.MakeVector({0.5, 0.5})}, {});
   const auto claim = ClaimNext(db_, Request());
   ASSERT_TRUE(claim);
   EXPECT_EQ(WriteBack(db_, *claim, OkResult(1.5, -0.2), TestProvenance()),
             WriteBackStatus::kApplied);
-  rotorstudy::testing::Db raw(path_);
+  RawDb raw(path_);
   EXPECT_EQ(raw.Int("SELECT status FROM evaluation"), 2);
   EXPECT_EQ(raw.Real("SELECT f FROM result"), 1.5);
   // g is not a typed column of the result table: it is a result_value row.
@@ -68,7 +70,7 @@ TEST_F(QueueTest, WriteBackStoresResultAndStatusTogether) {
             1);
 }
 
-TEST_F(QueueTest, SecondWriteBackForAFinishedEvaluationChangesNothing) {
+TEST_P(QueueTest, SecondWriteBackForAFinishedEvaluationChangesNothing) {
   const StudyRecord study = MakeStudy();
   Enqueue(db_, study, {study.space.MakeVector({0.5, 0.5})}, {});
   const auto claim = ClaimNext(db_, Request());
@@ -79,20 +81,20 @@ TEST_F(QueueTest, SecondWriteBackForAFinishedEvaluationChangesNothing) {
             WriteBackStatus::kAlreadyFinished);
   EXPECT_EQ(WriteBack(db_, *claim, EvaluationResult::Failed("late"), TestProvenance()),
             WriteBackStatus::kAlreadyFinished);
-  rotorstudy::testing::Db raw(path_);
+  RawDb raw(path_);
   EXPECT_EQ(raw.Int("SELECT count(*) FROM result"), 1);
   EXPECT_EQ(raw.Real("SELECT f FROM result"), 1.0);
   EXPECT_EQ(raw.Int("SELECT status FROM evaluation"), 2);
 }
 
-TEST_F(QueueTest, ExpiredLeaseReturnsEvaluationToQueue) {
+TEST_P(QueueTest, ExpiredLeaseReturnsEvaluationToQueue) {
   const StudyRecord study = MakeStudy();
   Enqueue(db_, study, {study.space.MakeVector({0.5, 0.5})}, {});
   const auto claim = ClaimNext(db_, Request(0.05));
   ASSERT_TRUE(claim);
   std::this_thread::sleep_for(std::chrono::milliseconds(120));
   EXPECT_EQ(ExpireLeases(db_), 1);
-  rotorstudy::testing::Db raw(path_);
+  RawDb raw(path_);
   EXPECT_EQ(raw.Int("SELECT status FROM evaluation"), 0);
   EXPECT_NE(raw.Text("SELECT error FROM evaluation").find("lease expired"), std::string::npos);
   EXPECT_EQ(raw.Text("SELECT outcome FROM evaluation_attempt"), "lease-expired");
@@ -105,7 +107,7 @@ TEST_F(QueueTest, ExpiredLeaseReturnsEvaluationToQueue) {
   EXPECT_TRUE(RenewLease(db_, *again, 60.0));
 }
 
-TEST_F(QueueTest, RenewalReportsACancelledEvaluation) {
+TEST_P(QueueTest, RenewalReportsACancelledEvaluation) {
   const StudyRecord study = MakeStudy();
   Enqueue(db_, study, {study.space.MakeVector({0.5, 0.5}), study.space.MakeVector({0.1, 0.1})}, {});
   const auto cancelled = ClaimNext(db_, Request());
@@ -116,13 +118,13 @@ TEST_F(QueueTest, RenewalReportsACancelledEvaluation) {
   EXPECT_EQ(RenewClaim(db_, *cancelled, 60.0), LeaseRenewal::kCancelled);
   EXPECT_FALSE(RenewLease(db_, *cancelled, 60.0));
   // A claim lost otherwise (expired, taken by another worker) is not a cancellation.
-  rotorstudy::testing::Db raw(path_);
+  RawDb raw(path_);
   raw.Exec("UPDATE evaluation SET status = 1, claim_token = 999 WHERE evaluation_id = " +
            std::to_string(expired->evaluation_id));
   EXPECT_EQ(RenewClaim(db_, *expired, 60.0), LeaseRenewal::kLost);
 }
 
-TEST_F(QueueTest, LateWriteBackOfAnExpiredClaimStillCompletesOnce) {
+TEST_P(QueueTest, LateWriteBackOfAnExpiredClaimStillCompletesOnce) {
   const StudyRecord study = MakeStudy();
   Enqueue(db_, study, {study.space.MakeVector({0.5, 0.5})}, {});
   const auto slow = ClaimNext(db_, Request(0.05));
@@ -132,14 +134,14 @@ TEST_F(QueueTest, LateWriteBackOfAnExpiredClaimStillCompletesOnce) {
   EXPECT_EQ(WriteBack(db_, *slow, OkResult(3.0, 0.0), TestProvenance()), WriteBackStatus::kApplied);
   EXPECT_EQ(WriteBack(db_, *fast, OkResult(3.0, 0.0), TestProvenance()),
             WriteBackStatus::kAlreadyFinished);
-  rotorstudy::testing::Db raw(path_);
+  RawDb raw(path_);
   EXPECT_EQ(raw.Int("SELECT count(*) FROM result"), 1);
   EXPECT_EQ(raw.Text("SELECT group_concat(outcome, ',') FROM (SELECT outcome FROM "
-                     "evaluation_attempt ORDER BY attempt)"),
+                     "evaluation_attempt ORDER BY attempt) AS a"),
             "lease-expired,superseded");
 }
 
-TEST_F(QueueTest, AttemptsAreCappedThenFailedWithTheLastReason) {
+TEST_P(QueueTest, AttemptsAreCappedThenFailedWithTheLastReason) {
   StudyDefinition d = TwoVariableStudy("capped");
   d.max_attempts = 2;
   CreateStudy(db_, d);
@@ -153,12 +155,12 @@ TEST_F(QueueTest, AttemptsAreCappedThenFailedWithTheLastReason) {
     ExpireLeases(db_);
   }
   EXPECT_FALSE(ClaimNext(db_, Request()));
-  rotorstudy::testing::Db raw(path_);
+  RawDb raw(path_);
   EXPECT_EQ(raw.Int("SELECT status FROM evaluation"), 3);
   EXPECT_NE(raw.Text("SELECT error FROM evaluation").find("attempt 2 of 2"), std::string::npos);
 }
 
-TEST_F(QueueTest, EvaluatorErrorRequeuesUntilTheCap) {
+TEST_P(QueueTest, EvaluatorErrorRequeuesUntilTheCap) {
   const StudyRecord study = MakeStudy();
   Enqueue(db_, study, {study.space.MakeVector({0.5, 0.5})}, {});
   for (int attempt = 1; attempt <= 3; ++attempt) {
@@ -166,25 +168,25 @@ TEST_F(QueueTest, EvaluatorErrorRequeuesUntilTheCap) {
     ASSERT_TRUE(claim);
     RecordAttemptError(db_, *claim, "solver crashed");
   }
-  rotorstudy::testing::Db raw(path_);
+  RawDb raw(path_);
   EXPECT_EQ(raw.Int("SELECT status FROM evaluation"), 3);
   EXPECT_EQ(raw.Text("SELECT error FROM evaluation"), "solver crashed");
   EXPECT_EQ(raw.Int("SELECT count(*) FROM evaluation_attempt WHERE outcome = 'error'"), 3);
 }
 
-TEST_F(QueueTest, FailedOutcomeIsRecordedWithItsReasonAndNotRetried) {
+TEST_P(QueueTest, FailedOutcomeIsRecordedWithItsReasonAndNotRetried) {
   const StudyRecord study = MakeStudy();
   Enqueue(db_, study, {study.space.MakeVector({0.5, 0.5})}, {});
   const auto claim = ClaimNext(db_, Request());
   WriteBack(db_, *claim, EvaluationResult::Failed("trim did not converge"), TestProvenance());
   EXPECT_FALSE(ClaimNext(db_, Request()));
-  rotorstudy::testing::Db raw(path_);
+  RawDb raw(path_);
   EXPECT_EQ(raw.Int("SELECT status FROM evaluation"), 3);
   EXPECT_EQ(raw.Text("SELECT reason FROM result"), "trim did not converge");
   EXPECT_EQ(raw.Text("SELECT error FROM v_evaluations_demo"), "trim did not converge");
 }
 
-TEST_F(QueueTest, ReleaseReturnsTheEvaluationWithoutSpendingAnAttempt) {
+TEST_P(QueueTest, ReleaseReturnsTheEvaluationWithoutSpendingAnAttempt) {
   StudyDefinition d = TwoVariableStudy("released");
   d.max_attempts = 1;
   CreateStudy(db_, d);
@@ -195,12 +197,12 @@ TEST_F(QueueTest, ReleaseReturnsTheEvaluationWithoutSpendingAnAttempt) {
   const auto again = ClaimNext(db_, Request());
   ASSERT_TRUE(again);
   RecordAttemptError(db_, *again, "boom");  // the one real attempt: now failed
-  rotorstudy::testing::Db raw(path_);
+  RawDb raw(path_);
   EXPECT_EQ(raw.Int("SELECT status FROM evaluation"), 3);
   EXPECT_EQ(raw.Text("SELECT outcome FROM evaluation_attempt WHERE attempt = 1"), "released");
 }
 
-TEST_F(QueueTest, EnqueueIsIdempotentAndReusesEvaluatedIdentities) {
+TEST_P(QueueTest, EnqueueIsIdempotentAndReusesEvaluatedIdentities) {
   const StudyRecord a = MakeStudy("a");
   const StudyRecord b = MakeStudy("b");
   const DesignVector x = a.space.MakeVector({0.25, 0.75});
@@ -217,13 +219,13 @@ TEST_F(QueueTest, EnqueueIsIdempotentAndReusesEvaluatedIdentities) {
   EXPECT_TRUE(cached[0].cached);
   EXPECT_EQ(cached[0].status, EvalStatus::kDone);
   EXPECT_FALSE(ClaimNext(db_, Request()));
-  rotorstudy::testing::Db raw(path_);
+  RawDb raw(path_);
   EXPECT_EQ(raw.Int("SELECT count(*) FROM result"), 1);
   EXPECT_EQ(raw.Real("SELECT f FROM v_evaluations_b"), 0.5);
   EXPECT_EQ(raw.Int("SELECT feasible FROM v_evaluations_b"), 0);  // g = 0.1 > 0
 }
 
-TEST_F(QueueTest, QuantizedIdentityTreatsRoundingNoiseAsTheSamePoint) {
+TEST_P(QueueTest, QuantizedIdentityTreatsRoundingNoiseAsTheSamePoint) {
   const StudyRecord study = MakeStudy();
   const auto first = Enqueue(db_, study, {study.space.MakeVector({0.1 + 0.2, 0.5})}, {});
   const auto second = Enqueue(db_, study, {study.space.MakeVector({0.3, 0.5})}, {});
@@ -232,7 +234,7 @@ TEST_F(QueueTest, QuantizedIdentityTreatsRoundingNoiseAsTheSamePoint) {
   EXPECT_NE(first[0].point_id, other[0].point_id);
 }
 
-TEST_F(QueueTest, ClaimOfAPointEvaluatedMeanwhileReusesTheResult) {
+TEST_P(QueueTest, ClaimOfAPointEvaluatedMeanwhileReusesTheResult) {
   const StudyRecord a = MakeStudy("a");
   const StudyRecord b = MakeStudy("b");
   const DesignVector x = a.space.MakeVector({0.25, 0.75});
@@ -244,12 +246,12 @@ TEST_F(QueueTest, ClaimOfAPointEvaluatedMeanwhileReusesTheResult) {
   ASSERT_TRUE(claim_b);
   ASSERT_TRUE(claim_b->cached_result_id);
   EXPECT_EQ(WriteBackCached(db_, *claim_b), WriteBackStatus::kApplied);
-  rotorstudy::testing::Db raw(path_);
+  RawDb raw(path_);
   EXPECT_EQ(raw.Int("SELECT count(*) FROM result"), 1);
   EXPECT_EQ(raw.Int("SELECT sum(cached) FROM evaluation"), 1);
 }
 
-TEST_F(QueueTest, StudyScopedClaimsIgnoreOtherStudies) {
+TEST_P(QueueTest, StudyScopedClaimsIgnoreOtherStudies) {
   const StudyRecord a = MakeStudy("a");
   const StudyRecord b = MakeStudy("b");
   Enqueue(db_, a, {a.space.MakeVector({0.1, 0.1})}, {});
@@ -262,7 +264,7 @@ TEST_F(QueueTest, StudyScopedClaimsIgnoreOtherStudies) {
   EXPECT_FALSE(ClaimNext(db_, only_b));
 }
 
-TEST_F(QueueTest, CancelAndRetry) {
+TEST_P(QueueTest, CancelAndRetry) {
   const StudyRecord study = MakeStudy();
   Enqueue(db_, study, {study.space.MakeVector({0.1, 0.1}), study.space.MakeVector({0.2, 0.2})}, {});
   const auto running = ClaimNext(db_, Request());
@@ -272,12 +274,12 @@ TEST_F(QueueTest, CancelAndRetry) {
   const auto again = ClaimNext(db_, Request());
   ASSERT_TRUE(again);
   EXPECT_EQ(again->attempt, 1);
-  rotorstudy::testing::Db raw(path_);
+  RawDb raw(path_);
   EXPECT_EQ(raw.Int("SELECT count(*) FROM evaluation WHERE status = 1"), 1);
   EXPECT_EQ(raw.Int("SELECT count(*) FROM evaluation WHERE status = 2"), 1);
 }
 
-TEST_F(QueueTest, RecordsSamplesWithTheirPoints) {
+TEST_P(QueueTest, RecordsSamplesWithTheirPoints) {
   const StudyRecord study = MakeStudy();
   NewSample sample;
   sample.generator = store::SampleKind::kOlhEse;
