@@ -6,3 +6,9 @@ rotorstudy_test(store_views_test SOURCES views_test.cc LIBS rotorstudy_store rot
 rotorstudy_test(store_queue_contract_test SOURCES queue_test.cc LIBS rotorstudy_store rotorstudy_engine SQLite::SQLite3 LABELS "cluster;fast")
 target_compile_definitions(store_queue_contract_test PRIVATE ROTORSTUDY_CONTRACT_POSTGRES
   ROTORSTUDY_PG_BINDIR="${ROTORSTUDY_PG_BINDIR}")
+rotorstudy_test(store_views_contract_test SOURCES views_test.cc LIBS rotorstudy_store rotorstudy_engine SQLite::SQLite3 LABELS "cluster;fast")
+rotorstudy_test(store_schema_contract_test SOURCES schema_contract_test.cc LIBS rotorstudy_store rotorstudy_engine SQLite::SQLite3 LABELS "cluster;fast")
+foreach(t store_views_contract_test store_schema_contract_test)
+  target_compile_definitions(${t} PRIVATE ROTORSTUDY_CONTRACT_POSTGRES
+    ROTORSTUDY_PG_BINDIR="${ROTORSTUDY_PG_BINDIR}")
+endforeach()

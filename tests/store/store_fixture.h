@@ -42,11 +42,11 @@ class RawDb {
     Statement s = db_.Prepare(sql);
     return s.Step() ? s.Text(0) : "";
   }
-  // All rows of the first column as text, joined with '\n'.
+  // All rows of the first column as text, each ended by '\n' (NULL as "NULL").
   std::string Column(const std::string& sql) {
     Statement s = db_.Prepare(sql);
     std::string out;
-    while (s.Step()) out += (out.empty() ? "" : "\n") + s.Text(0);
+    while (s.Step()) out += (s.IsNull(0) ? "NULL" : s.Text(0)) + "\n";
     return out;
   }
   void Exec(const std::string& sql) { db_.Exec(sql); }

@@ -1,5 +1,6 @@
 // Generated views: one typed column per variable and output, best rows per objective, global
-// unions across studies, scoped TEMP views on a read-only connection.
+// unions across studies, scoped TEMP views on a read-only connection; on SQLite, and on
+// PostgreSQL in store_views_contract_test.
 #include "store/views.h"
 
 #include <gtest/gtest.h>
@@ -7,11 +8,12 @@
 #include "engine/core/errors.h"
 #include "store/query.h"
 #include "store/queue.h"
+#include "store/schema.h"
 #include "tests/store/store_fixture.h"
 
 namespace rotorstudy::store {
 
-class ViewsTest : public StoreTest {
+class ViewsTest : public ContractTest {
  protected:
   void Evaluate(const StudyRecord& study,
                 const std::vector<std::pair<DesignVector, double>>& points, double g = -1.0) {
@@ -25,38 +27,52 @@ class ViewsTest : public StoreTest {
                 {"test:quadratic:v1", "default", 0.0});
     }
   }
+  bool postgres() const { return GetParam() == Backend::kPostgres; }
+  // SQLite's storage class of a view column's value; on PostgreSQL the column's declared type
+  // as SQLite would name it ('real' for double precision), 'null' for a NULL value.
+  std::string TypeOf(RawDb& raw, const std::string& column, const std::string& from) {
+    if (!postgres()) return raw.Text("SELECT typeof(" + column + ") FROM " + from);
+    if (raw.Int("SELECT count(*) FROM (SELECT " + column + " AS c FROM " + from +
+                ") AS q WHERE c IS NULL") > 0) {
+      return "null";
+    }
+    const std::string type =
+        raw.Text("SELECT CAST(pg_typeof(" + column + ") AS text) FROM " + from);
+    return type == "double precision" ? "real" : type;
+  }
 };
+INSTANTIATE_TEST_SUITE_P(Backends, ViewsTest, ::testing::ValuesIn(ContractBackends()), BackendName);
 
-TEST_F(ViewsTest, EvaluationsViewHasOneTypedColumnPerVariableAndOutput) {
+TEST_P(ViewsTest, EvaluationsViewHasOneTypedColumnPerVariableAndOutput) {
   const StudyRecord study = MakeStudy();
   Evaluate(study, {{study.space.MakeVector({0.25, -0.5}), 2.0}});
-  rotorstudy::testing::Db raw(path_);
-  EXPECT_EQ(raw.Text("SELECT typeof(x1) || typeof(x2) || typeof(f) || typeof(g) FROM "
-                     "v_evaluations_demo"),
-            "realrealrealreal");
+  RawDb raw(path_);
+  for (const char* column : {"x1", "x2", "f", "g"}) {
+    EXPECT_EQ(TypeOf(raw, column, "v_evaluations_demo"), "real") << column;
+  }
   EXPECT_EQ(raw.Real("SELECT x2 FROM v_evaluations_demo"), -0.5);
   EXPECT_EQ(raw.Text("SELECT status FROM v_evaluations_demo"), "done");
 }
 
-TEST_F(ViewsTest, BestViewPicksTheSmallestFeasibleObjective) {
+TEST_P(ViewsTest, BestViewPicksTheSmallestFeasibleObjective) {
   const StudyRecord study = MakeStudy();
   Evaluate(study, {{study.space.MakeVector({0.1, 0.0}), 3.0},
                    {study.space.MakeVector({0.2, 0.0}), 1.0},
                    {study.space.MakeVector({0.3, 0.0}), 2.0}});
-  rotorstudy::testing::Db raw(path_);
+  RawDb raw(path_);
   EXPECT_EQ(raw.Real("SELECT value FROM v_best_demo WHERE objective = 'f'"), 1.0);
   EXPECT_EQ(raw.Real("SELECT x1 FROM v_best_demo"), 0.2);
 }
 
-TEST_F(ViewsTest, InfeasibleEvaluationsAreNeverBest) {
+TEST_P(ViewsTest, InfeasibleEvaluationsAreNeverBest) {
   const StudyRecord study = MakeStudy();
   Evaluate(study, {{study.space.MakeVector({0.1, 0.0}), 1.0}}, /*g=*/0.5);
-  rotorstudy::testing::Db raw(path_);
+  RawDb raw(path_);
   EXPECT_EQ(raw.Int("SELECT count(*) FROM v_best_demo"), 0);
   EXPECT_EQ(raw.Int("SELECT feasible FROM v_evaluations_demo"), 0);
 }
 
-TEST_F(ViewsTest, GlobalViewsUnionEveryStudyWithAStudyColumn) {
+TEST_P(ViewsTest, GlobalViewsUnionEveryStudyWithAStudyColumn) {
   const StudyRecord a = MakeStudy("a");
   StudyDefinition d = TwoVariableStudy("b.other-name");
   d.space = DesignSpace({{"y", 0.0, 1.0, "-", ""}});
@@ -64,29 +80,30 @@ TEST_F(ViewsTest, GlobalViewsUnionEveryStudyWithAStudyColumn) {
   const StudyRecord b = LoadStudy(db_, "b.other-name");
   Evaluate(a, {{a.space.MakeVector({0.1, 0.1}), 5.0}});
   Evaluate(b, {{b.space.MakeVector({0.7}), 4.0}});
-  rotorstudy::testing::Db raw(path_);
+  RawDb raw(path_);
   EXPECT_EQ(raw.Int("SELECT count(*) FROM v_evaluations"), 2);
   EXPECT_EQ(raw.Real("SELECT y FROM v_evaluations WHERE study = 'b.other-name'"), 0.7);
-  EXPECT_EQ(raw.Text("SELECT typeof(y) FROM v_evaluations WHERE study = 'a'"), "null");
+  EXPECT_EQ(TypeOf(raw, "y", "v_evaluations WHERE study = 'a'"), "null");
+  // (PostgreSQL writes a double without SQLite's ".0".)
   EXPECT_EQ(raw.Column("SELECT study || ':' || value FROM v_best ORDER BY study"),
-            "a:5.0\nb.other-name:4.0\n");
+            postgres() ? "a:5\nb.other-name:4\n" : "a:5.0\nb.other-name:4.0\n");
   EXPECT_EQ(raw.Int("SELECT count(*) FROM v_evaluations_b_other_name"), 1);
 }
 
-TEST_F(ViewsTest, SlugCollisionIsRefused) {
+TEST_P(ViewsTest, SlugCollisionIsRefused) {
   MakeStudy("a-b");
   EXPECT_THROW(MakeStudy("a.b"), InputError);
 }
 
-TEST_F(ViewsTest, ReservedColumnNamesAreRefused) {
+TEST_P(ViewsTest, ReservedColumnNamesAreRefused) {
   StudyDefinition d = TwoVariableStudy("bad");
   d.space = DesignSpace({{"status", 0.0, 1.0, "-", ""}});
   EXPECT_THROW(CreateStudy(db_, d), SpecError);
-  rotorstudy::testing::Db raw(path_);
+  RawDb raw(path_);
   EXPECT_EQ(raw.Int("SELECT count(*) FROM study"), 0);
 }
 
-TEST_F(ViewsTest, ScopedQueryConnectionSeesOneStudyAndRefusesWrites) {
+TEST_P(ViewsTest, ScopedQueryConnectionSeesOneStudyAndRefusesWrites) {
   const StudyRecord a = MakeStudy("a");
   const StudyRecord b = MakeStudy("b");
   Evaluate(a, {{a.space.MakeVector({0.1, 0.1}), 5.0}});
@@ -111,9 +128,10 @@ TEST_F(ViewsTest, ScopedQueryConnectionSeesOneStudyAndRefusesWrites) {
         "INSERT INTO result_value VALUES (1, 'a', 1)"}) {
     EXPECT_THROW(RunQuery(ro, write, [](const auto&, const auto&) {}), InputError) << write;
   }
-  rotorstudy::testing::Db raw(path_);
+  RawDb raw(path_);
   EXPECT_EQ(raw.Int("SELECT count(*) FROM evaluation"), 3);
-  EXPECT_EQ(raw.Int("PRAGMA user_version"), LatestSchemaVersion());
+  Connection check = Connection::Open(path_);
+  EXPECT_EQ(SchemaVersion(check), LatestSchemaVersion());
 }
 
 }  // namespace rotorstudy::store
