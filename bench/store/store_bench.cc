@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 
@@ -33,7 +34,9 @@ StudyDefinition BenchStudy() {
   d.name = "bench";
   d.kind = "benchmark";
   d.seed = 1;
-  d.spec_text = "[study]\nname = \"bench\"\nseed = 1\n[problem]\nkind = \"benchmark\"\nfunction = \"hartmann6\"\n";
+  d.spec_text =
+      "[study]\nname = \"bench\"\nseed = 1\n[problem]\nkind = \"benchmark\"\nfunction = "
+      "\"hartmann6\"\n";
   d.evaluator_identity = "benchmark:hartmann6:v1";
   std::vector<DesignVariable> vars;
   for (int i = 1; i <= 6; ++i) vars.push_back({fmt::format("x{}", i), 0.0, 1.0, "-", ""});
@@ -43,9 +46,19 @@ StudyDefinition BenchStudy() {
   return d;
 }
 
-// A database with `queued` queued evaluations and `done` finished ones.
-std::string MakeDatabase(const std::string& name, long long done, long long queued) {
-  const std::string path = ScratchPath(name);
+// The PostgreSQL database of the PostgreSQL benchmarks (ROTORSTUDY_BENCH_POSTGRES, a libpq URI;
+// its schema `main` is dropped and made again for each run), or empty.
+std::string PostgresLocation() {
+  const char* uri = std::getenv("ROTORSTUDY_BENCH_POSTGRES");
+  return uri != nullptr ? uri : "";
+}
+
+// A database with `queued` queued evaluations and `done` finished ones: a scratch file, or with
+// `postgres` the ROTORSTUDY_BENCH_POSTGRES database (done must be 0 there).
+std::string MakeDatabase(const std::string& name, long long done, long long queued,
+                         bool postgres = false) {
+  const std::string path = postgres ? PostgresLocation() : ScratchPath(name);
+  if (postgres) Connection::Open(path).Exec("DROP SCHEMA IF EXISTS main CASCADE");
   Connection db = Connection::Open(path);
   EnsureCurrentSchema(db);
   CreateStudy(db, BenchStudy());
@@ -61,6 +74,7 @@ std::string MakeDatabase(const std::string& name, long long done, long long queu
     }
     return out;
   };
+  if (postgres) done = 0;
   Enqueue(db, study, points(done), {});
   // Finish them in bulk, as real write-backs would have (results with typed f).
   db.Exec(
@@ -71,7 +85,7 @@ std::string MakeDatabase(const std::string& name, long long done, long long queu
       "UPDATE evaluation SET status = 2, attempts = 1, finished_at = 0.0, result_id = "
       "evaluation_id; COMMIT;");
   Enqueue(db, study, points(queued), {});
-  db.Exec("PRAGMA wal_checkpoint(TRUNCATE)");
+  if (!postgres) db.Exec("PRAGMA wal_checkpoint(TRUNCATE)");
   return path;
 }
 
@@ -91,13 +105,20 @@ long long DrainQueue(const std::string& path, int index) {
 }
 
 // Claim + write-back throughput of `workers` processes draining 4000 evaluations.
+// (range(1) = 1: on the ROTORSTUDY_BENCH_POSTGRES database instead of a file.)
 void BM_ClaimWriteBackThroughput(benchmark::State& state) {
   const int workers = static_cast<int>(state.range(0));
+  const bool postgres = state.range(1) == 1;
+  if (postgres && PostgresLocation().empty()) {
+    state.SkipWithError("set ROTORSTUDY_BENCH_POSTGRES to a libpq URI");
+    return;
+  }
   constexpr long long kEvaluations = 4000;
   long long total = 0;
   for (auto _ : state) {
     state.PauseTiming();
-    const std::string path = MakeDatabase(fmt::format("throughput{}.db", workers), 0, kEvaluations);
+    const std::string path =
+        MakeDatabase(fmt::format("throughput{}.db", workers), 0, kEvaluations, postgres);
     state.ResumeTiming();
     std::vector<pid_t> children;
     for (int i = 0; i < workers; ++i) {
@@ -123,8 +144,17 @@ void BM_ClaimWriteBackThroughput(benchmark::State& state) {
   state.SetItemsProcessed(total);
   state.counters["workers"] = workers;
 }
-BENCHMARK(BM_ClaimWriteBackThroughput)->Arg(1)->Arg(2)->Arg(4)->Arg(8)->UseRealTime()
-    ->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_ClaimWriteBackThroughput)
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({4, 0})
+    ->Args({8, 0})
+    ->Args({1, 1})
+    ->Args({4, 1})
+    ->Args({8, 1})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 
 // Store overhead of one evaluation (claim + write-back, one process) with `stored` evaluations
 // already in the database.
@@ -145,7 +175,10 @@ void BM_StoreOverheadPerEvaluation(benchmark::State& state) {
   }
   state.counters["stored"] = static_cast<double>(stored);
 }
-BENCHMARK(BM_StoreOverheadPerEvaluation)->Arg(1000)->Arg(100000)->Unit(benchmark::kMicrosecond)
+BENCHMARK(BM_StoreOverheadPerEvaluation)
+    ->Arg(1000)
+    ->Arg(100000)
+    ->Unit(benchmark::kMicrosecond)
     ->Iterations(5000);
 
 std::string& LargeDatabase() {
@@ -157,7 +190,8 @@ void BM_BestQueryAt1e5(benchmark::State& state) {
   Connection db = OpenReadOnlyForQuery(LargeDatabase(), "bench");
   for (auto _ : state) {
     double best = 0;
-    RunQuery(db, "SELECT value FROM v_best", [&](const auto&, const auto& row) { best = row[0].real; });
+    RunQuery(db, "SELECT value FROM v_best",
+             [&](const auto&, const auto& row) { best = row[0].real; });
     benchmark::DoNotOptimize(best);
   }
 }

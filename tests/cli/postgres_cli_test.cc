@@ -147,5 +147,40 @@ TEST_F(PostgresCli, EgoRunDrivesTheStudyToItsBudget) {
   MustSucceed(status);
 }
 
+TEST_F(PostgresCli, FitsOptimizationSensitivityParetoExportAndTheStudyLifecycle) {
+  MustSucceed(Rs({"study", "create", "--spec", Example("branin.toml")}));
+  MustSucceed(Rs({"study", "create", "--spec", Example("zdt1.toml")}));
+  MustSucceed(Rs({"sample", "branin", "--olh", "30", "--iterations", "2"}));
+  MustSucceed(Rs({"sample", "zdt1", "--olh", "30", "--iterations", "2"}));
+  MustSucceed(Rs({"worker", "--until-idle", "--jobs", "2", "--quiet"}));
+  MustSucceed(Rs({"fit", "branin", "--response", "f", "--surrogate", "kriging"}));
+  const RunResult fits = Rs({"fits", "branin"});
+  MustSucceed(fits);
+  EXPECT_NE(fits.out.find("kriging"), std::string::npos) << fits.out;
+  MustSucceed(Rs({"optimize", "branin", "--fit", "1"}));
+  MustSucceed(Rs({"worker", "--until-idle", "--quiet"}));
+  const RunResult run = Rs({"optimize", "branin", "--run", "1"});
+  MustSucceed(run);
+  MustSucceed(Rs({"gsa", "branin", "--fit", "1"}));
+  MustSucceed(Rs({"pareto", "zdt1"}));
+  PgDb db(db_);
+  EXPECT_EQ(db.Int("SELECT count(*) FROM main.v_optimization WHERE actual IS NOT NULL"), 1);
+  EXPECT_EQ(db.Int("SELECT count(*) FROM main.v_sensitivity"), 2);
+  EXPECT_EQ(db.Int("SELECT count(*) FROM main.pareto_set"), 1);
+  const std::string csv = dir_.File("branin.csv");
+  MustSucceed(Rs({"export", "branin", "--csv", csv}));
+  EXPECT_EQ(LineCount(Slurp(csv)), 32);  // the header, 30 samples and the optimum
+  MustSucceed(Rs({"cancel", "zdt1"}));
+  MustSucceed(Rs({"retry", "zdt1"}));
+  MustSucceed(Rs({"study", "rename", "zdt1", "zdt1.renamed"}));
+  EXPECT_EQ(db.Int("SELECT count(*) FROM main.v_evaluations_zdt1_renamed"), 30);
+  MustSucceed(Rs({"study", "delete", "zdt1.renamed", "--yes"}));
+  EXPECT_EQ(db.Int("SELECT count(*) FROM main.study"), 1);
+  EXPECT_EQ(db.Int("SELECT count(*) FROM main.v_evaluations"), 31);
+  const RunResult backup = Rs({"db", "backup", dir_.File("copy.db")});
+  EXPECT_EQ(backup.exit_code, 1);
+  EXPECT_NE(backup.err.find("pg_dump"), std::string::npos) << backup.err;
+}
+
 }  // namespace
 }  // namespace rotorstudy::testing

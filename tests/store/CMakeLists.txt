@@ -12,3 +12,6 @@ foreach(t store_views_contract_test store_schema_contract_test)
   target_compile_definitions(${t} PRIVATE ROTORSTUDY_CONTRACT_POSTGRES
     ROTORSTUDY_PG_BINDIR="${ROTORSTUDY_PG_BINDIR}")
 endforeach()
+rotorstudy_test(store_connection_contract_test SOURCES connection_contract_test.cc LIBS rotorstudy_store rotorstudy_engine SQLite::SQLite3 LABELS "cluster;fast")
+target_compile_definitions(store_connection_contract_test PRIVATE ROTORSTUDY_CONTRACT_POSTGRES
+  ROTORSTUDY_PG_BINDIR="${ROTORSTUDY_PG_BINDIR}")
