@@ -39,7 +39,12 @@ store::Connection OpenStore(const std::string& db_path, StoreAccess access) {
     store::ConnectionOptions existing;
     existing.create = false;
     store::Connection writer = store::Connection::Open(db_path, existing);
-    if (writer.writable()) store::ExpireLeases(writer);
+    try {
+      if (writer.writable()) store::ExpireLeases(writer);
+    } catch (const StoreError& e) {
+      // A PostgreSQL role without write rights (a reader's, README) reads all the same.
+      if (e.kind() != StoreErrorKind::kReadOnly) throw;
+    }
     return reader;
   }
   store::ConnectionOptions connection_options;
