@@ -14,8 +14,10 @@ namespace {
 
 // A missing file is refused before SQLite could create it (URIs are left to SQLite, which refuses
 // them too without SQLITE_OPEN_CREATE).
+// PostgreSQL URIs name a server, not a file: its database must exist, and the connection says so.
 void RequireExistingFile(const std::string& path) {
   if (path.rfind("file:", 0) == 0) return;
+  if (store::BackendOf(path) == store::Backend::kPostgres) return;
   std::error_code error;
   if (std::filesystem::exists(path, error)) return;
   throw NotFoundError(fmt::format(
@@ -37,7 +39,12 @@ store::Connection OpenStore(const std::string& db_path, StoreAccess access) {
     store::ConnectionOptions existing;
     existing.create = false;
     store::Connection writer = store::Connection::Open(db_path, existing);
-    if (writer.writable()) store::ExpireLeases(writer);
+    try {
+      if (writer.writable()) store::ExpireLeases(writer);
+    } catch (const StoreError& e) {
+      // A PostgreSQL role without write rights (a reader's, README) reads all the same.
+      if (e.kind() != StoreErrorKind::kReadOnly) throw;
+    }
     return reader;
   }
   store::ConnectionOptions connection_options;

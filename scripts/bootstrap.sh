@@ -9,6 +9,7 @@ packages=(
   nlohmann-json3-dev libtomlplusplus-dev libpagmo-dev libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-pandas
   chromium python3-websocket
+  libpq-dev postgresql-15
 )
 
 missing=()
