@@ -661,6 +661,8 @@ StudySpec ParseStudySpec(std::string_view text, const std::string& source,
     }
     std::string why;
     if (!n.IsValid(&why)) reader.Fail(noise, "noise", why);
+  }
+
   if (const toml::table* flaps = reader.Table(root, "flaps", false)) {
     if (spec.kind != ProblemKind::kRotor) {
       reader.Fail(flaps, "flaps", "the [flaps] section applies to rotor studies");
