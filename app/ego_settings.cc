@@ -38,6 +38,9 @@ nlohmann::json EgoRunSettings::ToJson() const {
           {"ei_tolerance", e.ei_tolerance},
           {"min_distance", e.min_distance},
           {"reference_point", e.reference_point},
+          {"surrogate", e.surrogate},
+          {"response_transform", e.response_transform},
+          {"nugget", e.nugget},
           {"objectives", app::ToJson(objectives)},
           {"constraints", app::ToJson(constraints)},
           {"cheap_constraints", cheap_constraints},
@@ -65,6 +68,11 @@ EgoRunSettings EgoRunSettings::FromJson(const nlohmann::json& j) {
   e.ei_tolerance = j.at("ei_tolerance");
   e.min_distance = j.at("min_distance");
   e.reference_point = j.at("reference_point").get<std::vector<double>>();
+  // Runs recorded before issue 19 froze none of these and ran ordinary kriging of the
+  // untransformed objective with the condition-number nugget: they resume so.
+  e.surrogate = j.value("surrogate", std::string("kriging"));
+  e.response_transform = j.value("response_transform", std::string("none"));
+  e.nugget = j.value("nugget", std::string("none"));
   s.objectives = ListFromJson(j.at("objectives"));
   s.constraints = ListFromJson(j.at("constraints"));
   s.cheap_constraints = j.at("cheap_constraints").get<std::vector<std::string>>();
@@ -124,6 +132,8 @@ EgoRunSettings ResolveEgoRunSettings(const store::StudyRecord& study,
     throw SpecError(fmt::format("ego.reference_point has {} values for {} objectives",
                                 s.spec.reference_point.size(), s.objectives.size()));
   }
+  if (s.spec.surrogate.empty())
+    s.spec.surrogate = s.objectives.size() > 1 ? "kriging" : "kriging-general";
   s.design_tolerances = evaluator.DesignTolerances();
   s.engine_version = EngineVersion();
   s.build = BuildId();
@@ -157,6 +167,11 @@ sbo::EgoSettings MakeBaseEgoSettings(const EgoRunSettings& settings) {
                 : settings.spec.variant == "ga-updating" ? sbo::InfillVariant::kGaUpdating
                                                          : sbo::InfillVariant::kWeif;
   ego.distinctness.min_distance = settings.spec.min_distance;
+  ego.surrogate = settings.spec.surrogate;
+  // The transformation applies where one objective is modelled (a weighted sum included).
+  if (!settings.MultiObjective() || settings.WeightedSum())
+    sbo::ParseTransformChoice(settings.spec.response_transform, &ego.response_transform);
+  ego.fit.kriging.estimate_nugget = settings.spec.nugget == "auto";
   return ego;
 }
 

@@ -5,7 +5,12 @@
 //   ego_analytic [single|zdt|zdt6|dtlz2|all] [seeds=10] [batch=1] [variant=ei|weif|ga-updating]
 //   [w=0.5]
 //                [transform=none|jones] [radius=1e-3] [methods=ehvi,modified-ego,parego]
-//                [functions=zdt1,zdt2]
+//                [functions=zdt1,zdt2] [surrogate=kriging-general] [transform=auto]
+//                [nugget=1] [noise=0.001] [optuna=1] [trace=1]
+// transform=auto|log|neg-log-neg sets EgoSettings::response_transform; nugget=1 estimates the
+// kriging nugget; noise=r multiplies f by 1 + r u(x), u in [-1, 1] seeded by the bits of x;
+// optuna=1 runs bench/ego/optuna_single.py (single) or optuna_mo.py (zdt6, dtlz2) afterwards, on
+// the same problems and budgets, so both tables come from one run.
 // zdt6 is issue 19's measurement: 6-D ZDT1/ZDT2, OLH of 30, batch 5, 150 evaluations, EHVI beside
 // the seed's modified EGO (all of `zdt6`'s settings are fixed; seeds= and methods= apply); dtlz2
 // the same for 3-objective DTLZ2 in 6 variables, reference (1.1, 1.1, 1.1).
@@ -16,6 +21,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -39,8 +46,38 @@ struct Args {
   std::string transform = "none";
   double radius = 1e-3;
   std::string methods;    // zdt6, dtlz2: subset of ehvi,modified-ego,parego (empty: all)
-  std::string functions;  // zdt6: subset of zdt1,zdt2 (empty: both)
+  std::string functions;  // single, zdt6: subset of the functions (empty: all)
+  std::string surrogate = "kriging";
+  int fit_starts = 0;       // kriging MLE local starts (0: the default)
+  int fit_candidates = -1;  // kriging MLE multistart candidates (-1: the default)
+  int search_starts = 0;    // BOBYQA starts of the criterion search (0: the default)
+  int pool = 0;             // criterion pool points (0: the default)
+  bool trace = false;       // single: print when each seed gets within 20/10/5/2/1 %
+  double noise = 0.0;       // single: relative pseudo-noise half-width (0.001: 0.1 %)
+  bool nugget = false;      // KrigingOptions::estimate_nugget
+  bool optuna = false;      // also run bench/ego/optuna_single.py / optuna_mo.py (same problems)
 };
+
+// The directory of this source file (bench/ego), where the Optuna scripts are.
+std::string BenchDirectory() {
+  const std::string f = __FILE__;
+  return f.substr(0, f.find_last_of('/'));
+}
+
+// Runs an Optuna comparison script of this directory with /usr/bin/python3 (Debian's, with
+// python3-optuna), its table on stdout after ours.
+void RunOptuna(const std::string& script, const std::string& args) {
+  std::fflush(stdout);
+  const std::string command = "/usr/bin/python3 " + BenchDirectory() + "/" + script + " " + args;
+  if (std::system(command.c_str()) != 0)
+    std::fprintf(stderr, "ego_analytic: `%s` failed\n", command.c_str());
+}
+
+std::string FormatGap(double gap, int k) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, " %g%%@%d", 100 * gap, k);
+  return buf;
+}
 
 Args Parse(int argc, char** argv) {
   Args a;
@@ -60,6 +97,15 @@ Args Parse(int argc, char** argv) {
     if (key == "radius") a.radius = std::atof(value.c_str());
     if (key == "methods") a.methods = value;
     if (key == "functions") a.functions = value;
+    if (key == "surrogate") a.surrogate = value;
+    if (key == "fit_starts") a.fit_starts = std::atoi(value.c_str());
+    if (key == "fit_candidates") a.fit_candidates = std::atoi(value.c_str());
+    if (key == "search_starts") a.search_starts = std::atoi(value.c_str());
+    if (key == "trace") a.trace = value == "1";
+    if (key == "noise") a.noise = std::atof(value.c_str());
+    if (key == "nugget") a.nugget = value == "1";
+    if (key == "optuna") a.optuna = value == "1";
+    if (key == "pool") a.pool = std::atoi(value.c_str());
   }
   return a;
 }
@@ -76,29 +122,57 @@ void RunSingle(const Args& a) {
       "| function | d | initial | budget | evaluations to 1 %% per seed | median | reached |\n");
   std::printf("|---|---|---|---|---|---|---|\n");
   for (const std::string name : {"branin", "goldstein-price", "hartmann3", "hartmann6"}) {
+    if (!a.functions.empty() && a.functions.find(name) == std::string::npos) continue;
     const rb::AnalyticProblem p = rb::MakeAnalyticProblem(name);
     rs::EgoLoopOptions o;
+    o.settings.surrogate = a.surrogate;
+    if (a.fit_starts > 0) o.settings.fit.kriging.local_starts = a.fit_starts;
+    if (a.fit_candidates >= 0) o.settings.fit.kriging.multistart_candidates = a.fit_candidates;
+    if (a.search_starts > 0) o.settings.search.local_starts = a.search_starts;
+    if (a.pool > 0) o.settings.search.pool_points = a.pool;
     o.dimension = p.dimension;
     o.initial_samples = 10 * p.dimension;
     o.settings.batch_size = a.batch;
     o.settings.distinctness.min_distance = a.radius;
     rs::ParseInfillVariant(a.variant, &o.settings.variant);
+    // transform=auto|log|neg-log-neg: EgoSettings::response_transform (the loop models t(f));
+    // transform=jones: the function itself returns Jones et al.'s transformation of f.
+    rs::ParseTransformChoice(a.transform, &o.settings.response_transform);
     o.schedule = rs::WeightSchedule::Constant(a.w);
     o.schedule.stages[0].until_no_improvement = false;  // the budget and target end the run
     o.stopping.max_evaluations = p.dimension <= 3 ? 150 : 250;
     o.stopping.stop_when_schedule_exhausted = false;
     const double target = p.optimum + kRelativeGap * std::abs(p.optimum);
+    o.settings.fit.kriging.estimate_nugget = a.nugget;
     rs::EgoFunction function = p.function;
+    if (a.noise > 0.0) {
+      // f (1 + noise u(x)), u uniform in [-1, 1] from a generator seeded by the bits of x: the
+      // same x always gives the same value (numerical scatter, not random noise).
+      function = [f = p.function, noise = a.noise](const Eigen::VectorXd& x) {
+        rs::EvaluationOutcome e = f(x);
+        std::uint64_t h = 0;
+        for (Eigen::Index k = 0; k < x.size(); ++k) {
+          std::uint64_t bits;
+          std::memcpy(&bits, &x[k], sizeof bits);
+          h = rotorstudy::DeriveSeed(h ^ bits, "ego-analytic-noise");
+        }
+        rotorstudy::Rng rng(h);
+        e.objectives[0] *= 1.0 + noise * rng.Uniform(-1.0, 1.0);
+        return e;
+      };
+    }
     o.target = target;
+    std::function<double(double)> to_model = [](double f) { return f; };
     if (a.transform == "jones" && name != "branin") {
       const bool log_of_f = name == "goldstein-price";
       auto t = [log_of_f](double f) { return log_of_f ? std::log(f) : -std::log(-f); };
-      function = [t, f = p.function](const Eigen::VectorXd& x) {
+      function = [t, f = function](const Eigen::VectorXd& x) {
         rs::EvaluationOutcome e = f(x);
         e.objectives[0] = t(e.objectives[0]);
         return e;
       };
       o.target = t(target);
+      to_model = t;
     }
     std::vector<double> reached;
     std::string per_seed;
@@ -111,6 +185,17 @@ void RunSingle(const Args& a) {
           n = static_cast<int>(i) + 1;
           break;
         }
+      if (a.trace) {
+        std::string line;
+        for (double gap : {0.2, 0.1, 0.05, 0.02, 0.01}) {
+          const double t = to_model(p.optimum + gap * std::abs(p.optimum));
+          int k = -1;
+          for (std::size_t i = 0; i < r.best_so_far.size() && k < 0; ++i)
+            if (r.best_so_far[i] <= t) k = static_cast<int>(i) + 1;
+          line += FormatGap(gap, k);
+        }
+        std::fprintf(stderr, "%s seed %d:%s\n", name.c_str(), s, line.c_str());
+      }
       per_seed += (per_seed.empty() ? "" : " ") +
                   (n > 0 ? std::to_string(n) : std::string(">") + std::to_string(r.history.Size()));
       if (n > 0) reached.push_back(n);
@@ -321,5 +406,12 @@ int main(int argc, char** argv) {
   if (a.mode == "zdt" || a.mode == "all") RunZdt(a);
   if (a.mode == "zdt6") RunZdt6(a);
   if (a.mode == "dtlz2") RunDtlz2(a);
+  const std::string seeds = "seeds=" + std::to_string(a.seeds);
+  if (a.optuna && a.mode == "single")
+    RunOptuna("optuna_single.py", seeds + (a.functions.empty() ? "" : " functions=" + a.functions));
+  if (a.optuna && a.mode == "zdt6")
+    RunOptuna("optuna_mo.py",
+              seeds + " problems=" + (a.functions.empty() ? "zdt1,zdt2" : a.functions));
+  if (a.optuna && a.mode == "dtlz2") RunOptuna("optuna_mo.py", seeds + " problems=dtlz2");
   return 0;
 }

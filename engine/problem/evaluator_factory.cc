@@ -52,7 +52,8 @@ ResolvedStudy ResolveStudy(const StudySpec& spec) {
   ResolvedStudy study;
   switch (spec.kind) {
     case ProblemKind::kBenchmark: {
-      study.evaluator = MakeBenchmarkEvaluator(spec.function, spec.dimension);
+      study.evaluator =
+          MakeBenchmarkEvaluator(spec.function, spec.dimension, spec.benchmark_objectives);
       const DesignSpace& space = study.evaluator->Space();
       const auto minimizers = KnownMinimizers(spec.function, spec.dimension);
       if (!minimizers.empty())

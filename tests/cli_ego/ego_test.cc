@@ -175,4 +175,20 @@ TEST_F(EgoCli, RunAndResumeRefuseWhatTheyCannotDo) {
   EXPECT_EQ(bad.exit_code, 2);
 }
 
+TEST_F(EgoCli, ThreeObjectiveDtlz2RunsThroughTheStoreByEhvi) {
+  // Issue 19 item 2: `objectives = 3` in the spec makes f1, f2, f3 of DTLZ2 the objectives.
+  const std::string spec = WriteFile(
+      "dtlz2.toml",
+      "[study]\nname = \"dtlz2-ego\"\nseed = 19\n[problem]\nkind = \"benchmark\"\nfunction = "
+      "\"dtlz2\"\ndimension = 6\nobjectives = 3\n[ego]\ninitial_samples = 12\nbatch = 3\n"
+      "max_iterations = 2\nreference_point = [1.1, 1.1, 1.1]\n");
+  MustSucceed(Rs({"study", "create", "--spec", spec}));
+  MustSucceed(Rs({"ego", "run", "dtlz2-ego", "--quiet"}));
+  Db db(db_);
+  EXPECT_EQ(db.Text("SELECT json_extract(settings, '$.multi_objective') FROM ego_run"), "ehvi");
+  EXPECT_EQ(db.Int("SELECT json_array_length(settings, '$.objectives') FROM ego_run"), 3);
+  EXPECT_EQ(db.Int("SELECT count(*) FROM ego_iteration WHERE state = 'evaluated'"), 2);
+  EXPECT_EQ(db.Int("SELECT count(*) FROM v_evaluations_dtlz2_ego WHERE f3 IS NOT NULL"), 18);
+}
+
 }  // namespace rotorstudy::testing

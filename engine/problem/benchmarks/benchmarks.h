@@ -14,7 +14,7 @@ namespace rotorstudy::problem {
 struct BenchmarkInfo {
   std::string name;         // registry name, e.g. "branin"
   std::string description;  // one line with the reference
-  int objectives = 1;       // 1: output "f"; 2: outputs "f1", "f2"
+  int objectives = 1;       // 1: output "f"; m > 1: outputs "f1" .. "fm" (the default count)
   int default_dimension = 2;
   int min_dimension = 2;
   int max_dimension = 2;  // == min_dimension for fixed-dimension functions
@@ -26,10 +26,13 @@ struct BenchmarkInfo {
   double optimum_value = 0.0;
   // Multi-objective functions: the analytic Pareto front f2(f1) for f1 in [0, 1]; else null.
   double (*pareto_front)(double f1) = nullptr;
+  // Functions scalable in the number of objectives (dtlz2): its range; else both = objectives.
+  int min_objectives = 1;
+  int max_objectives = 1;
 };
 
 // Registry names in a fixed order: branin, goldstein-price, hartmann3, hartmann6, ishigami,
-// rosenbrock, zdt1, zdt2.
+// rosenbrock, zdt1, zdt2, dtlz2.
 std::vector<std::string> BenchmarkNames();
 
 // Throws SpecError listing the valid names when `name` is unknown.
@@ -53,6 +56,10 @@ std::vector<std::vector<double>> KnownMinimizers(const std::string& name, int di
 //               the bounds (beyond 1e-9 of the range) or not finite give Outcome::kFailed with the
 //               reason (recorded, so a misconfigured study is visible); a vector of the wrong
 //               length throws InputError.
-std::unique_ptr<Evaluator> MakeBenchmarkEvaluator(const std::string& name, int dimension = 0);
+//
+// `objectives` (0 = the default) chooses the number of objectives of dtlz2 (2 to 10, dimension
+// at least objectives); for the other functions it must be 0 or their own count.
+std::unique_ptr<Evaluator> MakeBenchmarkEvaluator(const std::string& name, int dimension = 0,
+                                                  int objectives = 0);
 
 }  // namespace rotorstudy::problem

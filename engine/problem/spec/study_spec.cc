@@ -256,10 +256,11 @@ std::vector<Condition> ReadConditions(const SpecReader& reader, const toml::tabl
 
 void ReadEgo(const SpecReader& reader, const toml::table& ego, EgoSpec* out) {
   const std::string p = "ego.";
-  reader.CheckKeys(ego, p,
-                   {"initial_samples", "batch", "w_schedule", "schedule", "variant",
-                    "multi_objective", "weight", "max_iterations", "max_evaluations", "wall_time_s",
-                    "min_iterations", "ei_tolerance", "min_distance", "reference_point"});
+  reader.CheckKeys(
+      ego, p,
+      {"initial_samples", "batch", "w_schedule", "schedule", "variant", "multi_objective", "weight",
+       "max_iterations", "max_evaluations", "wall_time_s", "min_iterations", "ei_tolerance",
+       "min_distance", "reference_point", "surrogate", "response_transform", "nugget"});
   auto integer = [&](const char* key, int lo, int hi, int fallback) {
     const std::int64_t v = reader.Integer(ego, p, key, false, fallback);
     if (v < lo || v > hi) {
@@ -328,6 +329,26 @@ void ReadEgo(const SpecReader& reader, const toml::table& ego, EgoSpec* out) {
     reader.Fail(
         ego.get("multi_objective"), p + "multi_objective",
         fmt::format("'{}' is not ehvi, pareto, parego or weighted-sum", out->multi_objective));
+  }
+  out->surrogate = reader.String(ego, p, "surrogate", false, out->surrogate);
+  if (ego.get("surrogate") != nullptr && out->surrogate != "kriging" &&
+      out->surrogate != "kriging-general" && out->surrogate != "kriging-linear") {
+    reader.Fail(ego.get("surrogate"), p + "surrogate",
+                fmt::format("'{}' is not kriging, kriging-general or kriging-linear (EGO needs a "
+                            "prediction variance)",
+                            out->surrogate));
+  }
+  out->response_transform =
+      reader.String(ego, p, "response_transform", false, out->response_transform);
+  if (out->response_transform != "none" && out->response_transform != "auto" &&
+      out->response_transform != "log" && out->response_transform != "neg-log-neg") {
+    reader.Fail(ego.get("response_transform"), p + "response_transform",
+                fmt::format("'{}' is not none, auto, log or neg-log-neg", out->response_transform));
+  }
+  out->nugget = reader.String(ego, p, "nugget", false, out->nugget);
+  if (out->nugget != "none" && out->nugget != "auto") {
+    reader.Fail(ego.get("nugget"), p + "nugget",
+                fmt::format("'{}' is not none or auto", out->nugget));
   }
   if (ego.get("reference_point") != nullptr) {
     const toml::array* array = ego.get("reference_point")->as_array();
@@ -572,7 +593,16 @@ StudySpec ParseStudySpec(std::string_view text, const std::string& source,
                               ProblemKindName(spec.kind)));
     }
   }
-  spec.objectives = reader.Strings(*problem, "problem.", "objectives");
+  if (const toml::node* n = problem->get("objectives"); n != nullptr && n->is_integer()) {
+    const std::int64_t m = n->value<std::int64_t>().value();
+    if (spec.kind != ProblemKind::kBenchmark || m < 1 || m > 10)
+      reader.Fail(n, "problem.objectives",
+                  "an integer (a number of objectives, 1 to 10) is for benchmarks only; else a "
+                  "list of output names");
+    spec.benchmark_objectives = static_cast<int>(m);
+  } else {
+    spec.objectives = reader.Strings(*problem, "problem.", "objectives");
+  }
   spec.constraints = reader.Strings(*problem, "problem.", "constraints");
   if (!spec.outputs.empty()) {
     std::set<std::string> names;

@@ -69,6 +69,16 @@ struct EgoSpec {
   double ei_tolerance = 0.0;            // stop when max EI < tolerance * range; 0: off
   double min_distance = 1e-3;           // distinctness in the unit cube
   std::vector<double> reference_point;  // hypervolume reference (objective units); empty: nadir
+  // Surrogate of the objectives and constraints: kriging | kriging-general | kriging-linear; ""
+  // (absent): kriging-general for one objective (p_k estimated, as Jones et al. 1998), kriging
+  // for two or more. Runs freeze the resolved name; runs recorded before froze none (kriging).
+  std::string surrogate;
+  // One objective: none | auto (log y or -log(-y) when cross-validation prefers it) | log |
+  // neg-log-neg. Runs recorded before issue 19 resume with none.
+  std::string response_transform = "auto";
+  // none (interpolating kriging with the condition-number nugget) | auto (a nugget estimated by
+  // maximum likelihood, kept when the likelihood-ratio test calls for it).
+  std::string nugget = "none";
 };
 
 struct StudySpec {
@@ -82,6 +92,10 @@ struct StudySpec {
   ProblemKind kind = ProblemKind::kBenchmark;
   std::string function;  // benchmark name
   int dimension = 0;     // benchmark dimension, 0 = the function's default
+  // problem.objectives = N (an integer, benchmarks only): the number of objectives of a
+  // benchmark scalable in them (dtlz2); 0 = the function's default. Its outputs f1..fN are the
+  // objectives.
+  int benchmark_objectives = 0;
   CommandSpec command;
   int configuration = 0;  // rotor design-variable configuration 1–4
   std::string variant;    // rotor baseline variant: "table8.1" (default) or "table9.1"

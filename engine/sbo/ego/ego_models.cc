@@ -16,6 +16,60 @@ namespace rotorstudy::sbo {
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr int kAnchorsPerObjective = 5;
+
+// Fits objective 0 in the transformation settings.response_transform asks for (auto: the best
+// leave-one-out log density among the admissible ones) and stores it, the transformed column
+// and the scores in *m.
+void FitTransformedObjective(const EgoSettings& settings, std::uint64_t seed, EgoModels* m) {
+  const Eigen::VectorXd y = m->Y.col(0);
+  std::vector<ResponseTransform> candidates;
+  switch (settings.response_transform) {
+    case TransformChoice::kLog:
+      candidates = {ResponseTransform::kLog};
+      break;
+    case TransformChoice::kNegLogNeg:
+      candidates = {ResponseTransform::kNegLogNeg};
+      break;
+    default:
+      candidates = {ResponseTransform::kNone, ResponseTransform::kLog,
+                    ResponseTransform::kNegLogNeg};
+  }
+  std::shared_ptr<const Surrogate> best;
+  double best_score = -std::numeric_limits<double>::infinity();
+  ResponseTransform chosen = ResponseTransform::kNone;
+  for (ResponseTransform t : candidates) {
+    if (!TransformAdmissible(t, y)) {
+      if (settings.response_transform != TransformChoice::kAuto)
+        m->notes.push_back(
+            fmt::format("response transform {} is not defined for every fitted "
+                        "value; the objective is modelled as it is",
+                        ToString(t)));
+      continue;
+    }
+    std::shared_ptr<const Surrogate> s =
+        FitSurrogate(settings.surrogate, m->X, ApplyTransform(t, y), settings.fit,
+                     DeriveSeed(seed, "ego-fit-objective", 0));
+    if (settings.response_transform != TransformChoice::kAuto) {
+      best = s;
+      chosen = t;
+      break;
+    }
+    const double score = LeaveOneOutLogDensity(*s, t, y);
+    m->transform_scores[ToString(t)] = score;
+    if (!best || score > best_score) {
+      best = s;
+      best_score = score;
+      chosen = t;
+    }
+  }
+  if (!best)
+    best = FitSurrogate(settings.surrogate, m->X, y, settings.fit,
+                        DeriveSeed(seed, "ego-fit-objective", 0));
+  m->transform = chosen;
+  m->Y.col(0) = ApplyTransform(chosen, y);
+  m->objectives.insert(m->objectives.begin(), best);
+}
+
 }  // namespace
 
 EgoModels FitEgoModels(const History& history, const EgoSettings& settings, std::uint64_t seed) {
@@ -53,10 +107,13 @@ EgoModels FitEgoModels(const History& history, const EgoSettings& settings, std:
     return m;
   }
   try {
-    for (int i = 0; i < history.NumObjectives(); ++i)
+    const bool transformed =
+        history.NumObjectives() == 1 && settings.response_transform != TransformChoice::kNone;
+    for (int i = transformed ? 1 : 0; i < history.NumObjectives(); ++i)
       m.objectives.push_back(
           FitSurrogate(settings.surrogate, m.X, m.Y.col(i), settings.fit,
                        DeriveSeed(seed, "ego-fit-objective", static_cast<std::uint64_t>(i))));
+    if (transformed) FitTransformedObjective(settings, seed, &m);
     for (int k = 0; k < history.NumConstraints(); ++k)
       m.constraints.push_back(
           FitSurrogate(settings.surrogate, m.X, m.G.col(k), settings.fit,
@@ -80,6 +137,13 @@ void RecordModels(const History& history, const EgoModels& models, double feasib
     p->objective_models.push_back(s->Describe());
     p->objective_fits.push_back(s->Summary());
   }
+  if (!models.objectives.empty() &&
+      (models.transform != ResponseTransform::kNone || !models.transform_scores.empty())) {
+    p->objective_models[0]["response_transform"] = ToString(models.transform);
+    if (!models.transform_scores.empty())
+      p->objective_models[0]["response_transform_loo_log_density"] = models.transform_scores;
+  }
+  p->response_transform = models.transform;
   for (const auto& s : models.constraints) {
     p->constraint_models.push_back(s->Describe());
     p->constraint_fits.push_back(s->Summary());

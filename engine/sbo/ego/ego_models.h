@@ -14,6 +14,7 @@
 #include "engine/sbo/ego/infill_model.h"
 #include "engine/sbo/ego/infill_search.h"
 #include "engine/sbo/ego/propose.h"
+#include "engine/sbo/ego/response_transform.h"
 #include "engine/sbo/surrogates/surrogate.h"
 
 namespace rotorstudy::sbo {
@@ -25,14 +26,21 @@ struct EgoModels {
   std::vector<std::string> notes;
   std::vector<int> fit_rows, excluded_rows;
   Eigen::MatrixXd X;  // fit rows of history.x
-  Eigen::MatrixXd Y;  // fit rows of history.objectives
+  Eigen::MatrixXd Y;  // fit rows of history.objectives (objective 0 transformed by `transform`)
   Eigen::MatrixXd G;  // fit rows of history.constraints
   std::vector<std::shared_ptr<const Surrogate>> objectives, constraints;
+  // Single objective: the transformation the objective was modelled in (EgoSettings::
+  // response_transform) and, when chosen automatically, each admissible candidate's
+  // leave-one-out log density (response_transform.h), recorded with the models.
+  ResponseTransform transform = ResponseTransform::kNone;
+  nlohmann::json transform_scores = nlohmann::json::object();
 };
 
 // Usable rows (history.h) without exact duplicate design rows, each objective fit with
 // DeriveSeed(seed, "ego-fit-objective", i) and each constraint with DeriveSeed(seed,
-// "ego-fit-constraint", k).
+// "ego-fit-constraint", k). A single objective is first transformed as settings.response_transform
+// says (auto: every admissible transformation fit with the same seed, the best leave-one-out
+// log density kept; ties to none, log, neg-log-neg in that order).
 EgoModels FitEgoModels(const History& history, const EgoSettings& settings, std::uint64_t seed);
 
 // Copies fit rows, exclusions, descriptions, summaries, best feasible values and response

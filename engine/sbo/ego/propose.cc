@@ -201,8 +201,10 @@ Proposal ProposeBatch(const History& history, const EgoSettings& s, std::uint64_
   Eigen::MatrixXd pool;
   if (!StartProposal(history, s, seed, 1, &selector, &models, &pool, &p)) return p;
 
+  // y_min in the modelled units (the transformations are increasing: the same best row).
+  const double y_min = ApplyTransform(models.transform, p.best_values[0]);
   const InfillModel model(models.objectives, models.constraints,
-                          Eigen::VectorXd::Constant(1, p.best_values[0]), s.variant, s.w,
+                          Eigen::VectorXd::Constant(1, y_min), s.variant, s.w,
                           s.feasibility_tolerance, s.ga_penalty, ScalesFromData(models));
   if (std::isnan(p.best_values[0]) && s.variant != InfillVariant::kGaUpdating)
     p.notes.push_back(
@@ -252,6 +254,14 @@ Proposal ProposeBatch(const History& history, const EgoSettings& s, std::uint64_
   // 4. Space filling.
   if (static_cast<int>(p.points.size()) < np) FillSpaceFilling(pool, np, &model, &selector, &p);
   FinishProposal(np, selector, &p);
+  if (models.transform != ResponseTransform::kNone) {
+    for (ProposedPoint& pt : p.points)
+      for (Eigen::Index i = 0; i < pt.mean.size(); ++i) {
+        pt.mean[i] = InverseTransform(models.transform, pt.mean[i]);
+        pt.sd[i] *= std::abs(pt.mean[i]);  // |dy/dz| = |y| for both transformations
+      }
+    p.notes.push_back(fmt::format("objective modelled as {}(y)", ToString(models.transform)));
+  }
   return p;
 }
 

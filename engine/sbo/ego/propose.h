@@ -14,6 +14,7 @@
 #include "engine/sbo/ego/history.h"
 #include "engine/sbo/ego/infill_model.h"
 #include "engine/sbo/ego/infill_search.h"
+#include "engine/sbo/ego/response_transform.h"
 #include "engine/sbo/surrogates/surrogate.h"
 
 namespace rotorstudy::sbo {
@@ -46,6 +47,9 @@ struct EgoSettings {
   // false when they are expensive enough that only selection should call them.
   bool cheap_in_search = true;
   std::string surrogate = "kriging";  // for the objective and the constraints (seed §8.3: ordinary)
+  // Single objective: model a monotone transformation of it (response_transform.h; Jones et al.
+  // 1998 chose log y or -log(-y) by cross-validation). kNone for runs recorded before issue 19.
+  TransformChoice response_transform = TransformChoice::kNone;
   FitOptions fit;
   double feasibility_tolerance = 0.0;  // g_k <= this counts as feasible (constraint units)
   double ga_penalty = 10.0;            // rho of ga-updating (infill_model.h)
@@ -101,6 +105,12 @@ struct Proposal {
   // fit_rows of the history reproduces them bit for bit.
   std::vector<nlohmann::json> objective_models, constraint_models;
   std::vector<FitSummary> objective_fits, constraint_fits;
+  // The transformation the single objective was modelled in: objective_models[0] describes a
+  // surrogate of t(y) and records it ("response_transform"), with the candidates' leave-one-out
+  // log densities when chosen automatically. The criteria, max EI and response_range are in the
+  // units of t(y); each point's mean is t^-1 of the modelled mean (the median of y) and its sd
+  // the delta-method |dy/dz| sd.
+  ResponseTransform response_transform = ResponseTransform::kNone;
   std::vector<int> fit_rows;       // history rows the models were fit to
   std::vector<int> excluded_rows;  // failed or non-finite rows (never refit, still avoided)
   // Best feasible evaluation per objective (row -1 and NaN when none is feasible).

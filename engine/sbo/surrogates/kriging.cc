@@ -29,18 +29,20 @@ Eigen::MatrixXd TrendMatrix(const Eigen::MatrixXd& X, KrigingTrend trend) {
 }
 
 KrigingLikelihood::KrigingLikelihood(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
-                                     KrigingTrend trend, bool estimate_p, double max_condition)
+                                     KrigingTrend trend, bool estimate_p, double max_condition,
+                                     bool estimate_nugget)
     : X_(X),
       y_(y.array() - y.mean()),
       F_(TrendMatrix(X, trend)),
       estimate_p_(estimate_p),
-      max_condition_(max_condition) {
+      max_condition_(max_condition),
+      estimate_nugget_(estimate_nugget) {
   const double sd = std::sqrt(y_.squaredNorm() / static_cast<double>(y_.size()));
   if (sd > 0.0) y_ /= sd;
 }
 
 int KrigingLikelihood::NumParameters() const {
-  return static_cast<int>(estimate_p_ ? 2 * X_.cols() : X_.cols());
+  return static_cast<int>((estimate_p_ ? 2 * X_.cols() : X_.cols()) + (estimate_nugget_ ? 1 : 0));
 }
 
 void KrigingLikelihood::Unpack(const double* phi, Eigen::VectorXd* theta,
@@ -63,6 +65,8 @@ double KrigingLikelihood::NegativeLogLikelihood(const double* phi, double* grad)
   Eigen::VectorXd theta, p;
   Unpack(phi, &theta, &p);
   BuildCorrelationLower(X_, theta, p, &R_);
+  const double tau = estimate_nugget_ ? std::pow(10.0, phi[np - 1]) : 0.0;
+  if (estimate_nugget_) R_.diagonal().array() += tau;
   factor_ = FactorWithNuggetRule(R_, max_condition_, &K_);
   if (!factor_.ok) {
     if (grad) std::fill(grad, grad + np, 0.0);
@@ -106,6 +110,11 @@ double KrigingLikelihood::NegativeLogLikelihood(const double* phi, double* grad)
   for (Eigen::Index k = 0; k < d; ++k) grad[k] = kLn10 * theta[k] * g_theta[k];
   if (estimate_p_)
     for (Eigen::Index k = 0; k < d; ++k) grad[d + k] = theta[k] * g_p[k];
+  if (estimate_nugget_) {
+    double w_diag = 0.0;
+    for (Eigen::Index i = 0; i < n; ++i) w_diag += a[i] * a[i] / sigma2 - inv_(i, i);
+    grad[np - 1] = -0.5 * kLn10 * tau * w_diag;
+  }
   return value;
 }
 
@@ -184,7 +193,9 @@ FitSummary KrigingSurrogate::DoFit(const FitOptions& all_options, std::uint64_t 
   int ordinary_evaluations = 0;
   if (estimate_p_) {
     KrigingSurrogate ordinary(trend_, false);
-    const FitSummary os = ordinary.Fit(X_, y_, all_options, DeriveSeed(seed, "kriging-ordinary"));
+    FitOptions inner = all_options;
+    inner.kriging.estimate_nugget = false;  // the nugget stage runs once, on the general model
+    const FitSummary os = ordinary.Fit(X_, y_, inner, DeriveSeed(seed, "kriging-ordinary"));
     ordinary_evaluations = os.evaluations;
     center.assign(static_cast<std::size_t>(np), p_start);
     for (int k = 0; k < d; ++k)
@@ -295,9 +306,12 @@ FitSummary KrigingSurrogate::DoFit(const FitOptions& all_options, std::uint64_t 
   likelihood.Unpack(objective.best_phi.data(), &theta, &p);
   theta_ = theta;
   p_ = estimate_p_ ? p : Eigen::VectorXd::Constant(d, 2.0);
-  const FactorOutcome f = BuildModel(true, o.max_condition);
+  int nugget_evaluations = 0;
+  const bool nugget_kept = o.estimate_nugget && FitNugget(objective.best_phi, objective.best_value,
+                                                          &nugget_evaluations, &s.details);
+  const FactorOutcome f = BuildModel(!nugget_kept, o.max_condition);
 
-  s.evaluations = objective.evaluations + ordinary_evaluations;
+  s.evaluations = objective.evaluations + ordinary_evaluations + nugget_evaluations;
   s.log_likelihood = log_likelihood_;
   s.nugget_added = nugget_ > 0.0;
   s.nugget = nugget_;
@@ -316,6 +330,70 @@ FitSummary KrigingSurrogate::DoFit(const FitOptions& all_options, std::uint64_t 
   s.details["local_nlopt_results"] = local_results;
   s.details["best_global_negative_log_likelihood"] = candidates.front().first;
   return s;
+}
+
+bool KrigingSurrogate::FitNugget(const std::vector<double>& phi0, double value0, int* evaluations,
+                                 nlohmann::json* details) {
+  const KrigingOptions& o = options_;
+  const int d = Dimension();
+  KrigingLikelihood likelihood(X_, y_, trend_, estimate_p_, o.max_condition, true);
+  const int np = likelihood.NumParameters();
+  std::vector<double> lo(static_cast<std::size_t>(np)), hi(static_cast<std::size_t>(np));
+  for (int k = 0; k < np - 1; ++k) {
+    const bool is_p = k >= d;
+    lo[static_cast<std::size_t>(k)] = is_p ? o.p_lower : o.log10_theta_lower;
+    hi[static_cast<std::size_t>(k)] = is_p ? o.p_upper : o.log10_theta_upper;
+  }
+  lo.back() = o.log10_nugget_lower;
+  hi.back() = o.log10_nugget_upper;
+  MleObjective objective;
+  objective.likelihood = &likelihood;
+  // Starts: the interpolating optimum with tau at every second decade of its range (the
+  // likelihood in tau is often flat at the lower end, so one start there would not move).
+  std::vector<std::pair<double, std::vector<double>>> starts;
+  for (double t = o.log10_nugget_upper - 1.0; t >= o.log10_nugget_lower; t -= 2.0) {
+    std::vector<double> phi = phi0;
+    phi.push_back(t);
+    phi = Clip(phi, lo, hi);
+    starts.push_back({objective(phi.data(), nullptr, np), phi});
+  }
+  std::stable_sort(starts.begin(), starts.end(),
+                   [](const auto& l, const auto& r) { return l.first < r.first; });
+  for (std::size_t c = 0; c < starts.size() && c < 2; ++c) {
+    nlopt::opt local(nlopt::LD_LBFGS, static_cast<unsigned>(np));
+    local.set_lower_bounds(lo);
+    local.set_upper_bounds(hi);
+    local.set_min_objective(NloptCallback, &objective);
+    local.set_maxeval(o.local_max_evaluations);
+    local.set_ftol_abs(o.local_tolerance);
+    std::vector<double> x = starts[c].second;
+    double fx = 0.0;
+    try {
+      local.optimize(x, fx);
+    } catch (const std::exception&) {
+      // Round-off or a forced stop: the best point seen is kept by the objective.
+    }
+  }
+  *evaluations = objective.evaluations;
+  // -ln L of both stages is of the same standardized response, so the difference is exact.
+  const double gain = value0 - objective.best_value;
+  const double tau = std::pow(10.0, objective.best_phi.back());
+  const bool keep = 2.0 * gain > o.nugget_likelihood_ratio;
+  (*details)["nugget_stage"] = {{"evaluations", objective.evaluations},
+                                {"log10_nugget", objective.best_phi.back()},
+                                {"log_likelihood_gain", gain},
+                                {"kept", keep}};
+  if (!keep) return false;
+  Eigen::VectorXd theta, p;
+  likelihood.Unpack(objective.best_phi.data(), &theta, &p);
+  theta_ = theta;
+  if (estimate_p_) p_ = p;
+  nugget_ = tau;
+  nugget_reason_ = fmt::format(
+      "maximum likelihood: nugget {:.3g} of the process variance (ln L {:+.3g} over the "
+      "interpolating fit)",
+      tau, gain);
+  return true;
 }
 
 FactorOutcome KrigingSurrogate::BuildModel(bool decide_nugget, double max_condition) {
@@ -371,6 +449,11 @@ void KrigingSurrogate::DoRebuild(const nlohmann::json& j) {
   options_.local_max_evaluations = st.at("local_max_evaluations").get<int>();
   options_.local_tolerance = st.at("local_tolerance").get<double>();
   options_.max_condition = st.at("max_condition").get<double>();
+  options_.estimate_nugget = st.value("estimate_nugget", false);
+  options_.log10_nugget_lower = st.value("log10_nugget_lower", options_.log10_nugget_lower);
+  options_.log10_nugget_upper = st.value("log10_nugget_upper", options_.log10_nugget_upper);
+  options_.nugget_likelihood_ratio =
+      st.value("nugget_likelihood_ratio", options_.nugget_likelihood_ratio);
   const FactorOutcome f = BuildModel(false, options_.max_condition);
   summary_.rcond = f.rcond;
   summary_.log_likelihood = log_likelihood_;
@@ -400,16 +483,22 @@ double KrigingSurrogate::PredictVariance(const Eigen::Ref<const Eigen::VectorXd>
   return std::max(s2, 0.0);
 }
 
-Eigen::VectorXd KrigingSurrogate::LeaveOneOutPredictions() const {
+Eigen::VectorXd KrigingSurrogate::LeaveOneOutQDiagonal() const {
   const Eigen::Index n = X_.rows();
   const Eigen::VectorXd rinv_diag = InverseDiagonalFromCholesky(L_);
   const Eigen::MatrixXd g = ftrf_.solve(RinvF_.transpose());  // q x n
-  Eigen::VectorXd out(n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const double qii = rinv_diag[i] - RinvF_.row(i).dot(g.col(i));
-    out[i] = y_[i] - gamma_[i] / qii;
-  }
-  return out;
+  Eigen::VectorXd q(n);
+  for (Eigen::Index i = 0; i < n; ++i) q[i] = rinv_diag[i] - RinvF_.row(i).dot(g.col(i));
+  return q;
+}
+
+Eigen::VectorXd KrigingSurrogate::LeaveOneOutPredictions() const {
+  const Eigen::VectorXd q = LeaveOneOutQDiagonal();
+  return y_.array() - gamma_.array() / q.array();
+}
+
+Eigen::VectorXd KrigingSurrogate::LeaveOneOutVariances() const {
+  return sigma2_ / LeaveOneOutQDiagonal().array();
 }
 
 nlohmann::json KrigingSurrogate::Describe() const {
@@ -444,6 +533,12 @@ nlohmann::json KrigingSurrogate::Describe() const {
       {"local_tolerance", o.local_tolerance},
       {"max_condition", o.max_condition},
   };
+  if (o.estimate_nugget) {
+    j["settings"]["estimate_nugget"] = true;
+    j["settings"]["log10_nugget_lower"] = o.log10_nugget_lower;
+    j["settings"]["log10_nugget_upper"] = o.log10_nugget_upper;
+    j["settings"]["nugget_likelihood_ratio"] = o.nugget_likelihood_ratio;
+  }
   return j;
 }
 

@@ -21,8 +21,10 @@ enum class KrigingTrend : int { kConstant = 0, kLinear = 1 };
 // Holds workspaces, so one instance serves one thread.
 class KrigingLikelihood {
  public:
+  // estimate_nugget: one more parameter, phi_last = log10 tau, R + tau I in place of R (the
+  // gradient entry is -1/2 ln 10 tau sum_i W_ii, dR/dtau = I).
   KrigingLikelihood(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, KrigingTrend trend,
-                    bool estimate_p, double max_condition);
+                    bool estimate_p, double max_condition, bool estimate_nugget = false);
 
   int NumParameters() const;
   // -ln L at phi (NumParameters() entries); fills grad (d(-ln L)/d phi) when non-null. A matrix
@@ -43,6 +45,7 @@ class KrigingLikelihood {
   Eigen::MatrixXd F_;
   bool estimate_p_;
   double max_condition_;
+  bool estimate_nugget_;
   Eigen::MatrixXd R_, K_, inv_;
   FactorOutcome factor_;
 };
@@ -69,6 +72,8 @@ class KrigingSurrogate : public Surrogate {
   // y_i - yhat^(-i)_i = (Q y)_i / Q_ii, Q = R^-1 - R^-1 F (F^T R^-1 F)^-1 F^T R^-1.
   Eigen::VectorXd LeaveOneOutPredictions() const override;
   bool HasClosedFormLeaveOneOut() const override { return true; }
+  // Their variances, sigma^2 / Q_ii (Dubrule 1983), response units squared.
+  Eigen::VectorXd LeaveOneOutVariances() const;
 
   const Eigen::VectorXd& Theta() const { return theta_; }
   const Eigen::VectorXd& P() const { return p_; }
@@ -84,6 +89,13 @@ class KrigingSurrogate : public Surrogate {
  private:
   // Builds the model at theta_, p_ with the given nugget (rule applied when decide_nugget).
   FactorOutcome BuildModel(bool decide_nugget, double max_condition);
+  // The nugget stage of KrigingOptions::estimate_nugget from the interpolating optimum
+  // (phi, -ln L = value); returns whether the nugget model was kept (theta_, p_, nugget_ and
+  // nugget_reason_ set) and adds its likelihood evaluations to *evaluations.
+  bool FitNugget(const std::vector<double>& phi, double value, int* evaluations,
+                 nlohmann::json* details);
+  // Q_ii of the leave-one-out formulas.
+  Eigen::VectorXd LeaveOneOutQDiagonal() const;
 
   KrigingTrend trend_;
   bool estimate_p_;

@@ -49,6 +49,14 @@ bool KrigingOptions::IsValid(std::string* why) const {
     return Fail(why, fmt::format("kriging.local_tolerance = {} must be >= 0", local_tolerance));
   if (!(max_condition > 1.0))
     return Fail(why, fmt::format("kriging.max_condition = {} must be > 1", max_condition));
+  if (!(log10_nugget_lower < log10_nugget_upper) || !std::isfinite(log10_nugget_lower) ||
+      !std::isfinite(log10_nugget_upper))
+    return Fail(why, fmt::format("kriging.log10_nugget_lower = {} must be finite and below "
+                                 "kriging.log10_nugget_upper = {}",
+                                 log10_nugget_lower, log10_nugget_upper));
+  if (!(nugget_likelihood_ratio >= 0.0) || !std::isfinite(nugget_likelihood_ratio))
+    return Fail(why, fmt::format("kriging.nugget_likelihood_ratio = {} must be finite and >= 0",
+                                 nugget_likelihood_ratio));
   return true;
 }
 
@@ -101,7 +109,7 @@ bool FitOptions::IsValid(std::string* why) const {
 
 nlohmann::json FitOptionsToJson(const FitOptions& o) {
   const KrigingOptions& k = o.kriging;
-  return {
+  nlohmann::json j = {
       {"kriging",
        {{"log10_theta_lower", k.log10_theta_lower},
         {"log10_theta_upper", k.log10_theta_upper},
@@ -128,6 +136,14 @@ nlohmann::json FitOptionsToJson(const FitOptions& o) {
       {"ensemble",
        {{"d1", o.ensemble.d1}, {"d2", o.ensemble.d2}, {"kriging_type", o.ensemble.kriging_type}}},
   };
+  // Written only when on, so that the options of fits recorded before read back unchanged.
+  if (k.estimate_nugget) {
+    j["kriging"]["estimate_nugget"] = true;
+    j["kriging"]["log10_nugget_lower"] = k.log10_nugget_lower;
+    j["kriging"]["log10_nugget_upper"] = k.log10_nugget_upper;
+    j["kriging"]["nugget_likelihood_ratio"] = k.nugget_likelihood_ratio;
+  }
+  return j;
 }
 
 namespace {
@@ -169,7 +185,8 @@ FitOptions FitOptionsFromJson(const nlohmann::json& j) {
     CheckKeys(s, "kriging",
               {"log10_theta_lower", "log10_theta_upper", "p_lower", "p_upper", "global_stage",
                "multistart_candidates", "direct_max_evaluations", "local_starts",
-               "local_max_evaluations", "local_tolerance", "max_condition"});
+               "local_max_evaluations", "local_tolerance", "max_condition", "estimate_nugget",
+               "log10_nugget_lower", "log10_nugget_upper", "nugget_likelihood_ratio"});
     KrigingOptions& k = o.kriging;
     ReadField(s, "kriging", "log10_theta_lower", &k.log10_theta_lower);
     ReadField(s, "kriging", "log10_theta_upper", &k.log10_theta_upper);
@@ -187,6 +204,10 @@ FitOptions FitOptionsFromJson(const nlohmann::json& j) {
     ReadField(s, "kriging", "local_max_evaluations", &k.local_max_evaluations);
     ReadField(s, "kriging", "local_tolerance", &k.local_tolerance);
     ReadField(s, "kriging", "max_condition", &k.max_condition);
+    ReadField(s, "kriging", "estimate_nugget", &k.estimate_nugget);
+    ReadField(s, "kriging", "log10_nugget_lower", &k.log10_nugget_lower);
+    ReadField(s, "kriging", "log10_nugget_upper", &k.log10_nugget_upper);
+    ReadField(s, "kriging", "nugget_likelihood_ratio", &k.nugget_likelihood_ratio);
   }
   if (j.contains("rbf")) {
     const auto& s = j.at("rbf");

@@ -40,6 +40,17 @@ struct KrigingOptions {
   // n / max_condition, which bounds cond(R + nugget I) by about max_condition since
   // lambda_max(R) <= n for a correlation matrix (Gershgorin).
   double max_condition = 1e12;
+  // Estimated nugget (issue 19 item 4): with estimate_nugget, the likelihood is maximized a
+  // second time with a nugget tau (the noise variance as a fraction of the process variance,
+  // log10 tau in [log10_nugget_lower, log10_nugget_upper]) as one more parameter, and the fit
+  // keeps it when the data call for it: when 2 (ln L_tau - ln L_interpolating) exceeds
+  // nugget_likelihood_ratio (3.84, the 95 % point of chi^2 with one degree of freedom), else it
+  // stays interpolating. The predictor then smooths (regression kriging; the variance is that of
+  // the underlying smooth function). Off by default: fits recorded before keep their bits.
+  bool estimate_nugget = false;
+  double log10_nugget_lower = -10.0;
+  double log10_nugget_upper = 0.0;
+  double nugget_likelihood_ratio = 3.84;
 
   bool IsValid(std::string* why) const;
 };

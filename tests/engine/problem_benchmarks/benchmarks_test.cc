@@ -120,7 +120,7 @@ TEST(Benchmarks, NoValueAtRandomPointsIsBelowTheOptimum) {
   Rng rng(DeriveSeed(7, "benchmark-random-points"));
   for (const std::string& name : BenchmarkNames()) {
     const BenchmarkInfo& info = FindBenchmarkInfo(name);
-    auto evaluator = MakeBenchmarkEvaluator(name, info.objectives == 2 ? 6 : 0);
+    auto evaluator = MakeBenchmarkEvaluator(name, info.objectives > 1 ? 6 : 0);
     const DesignSpace& space = evaluator->Space();
     for (int trial = 0; trial < 2000; ++trial) {
       std::vector<double> u(space.dimension());
@@ -129,6 +129,12 @@ TEST(Benchmarks, NoValueAtRandomPointsIsBelowTheOptimum) {
       ASSERT_TRUE(r.ok()) << name << ": " << r.reason;
       if (info.objectives == 1) {
         EXPECT_GE(r.Output("f"), info.optimum_value) << name;
+      } else if (info.pareto_front == nullptr) {
+        // DTLZ2: |f| = 1 + g >= 1, every point on or outside the unit sphere (the front).
+        double norm2 = 0.0;
+        for (int j = 1; j <= info.objectives; ++j)
+          norm2 += std::pow(r.Output("f" + std::to_string(j)), 2);
+        EXPECT_GE(norm2, 1.0 - kExactAbsTol) << name;
       } else {
         // g >= 1 and f2 increases with g, so every point is on or above the front.
         EXPECT_GE(r.Output("f2"), info.pareto_front(r.Output("f1")) - kExactAbsTol) << name;
@@ -280,7 +286,8 @@ TEST(BenchmarkEvaluator, FailsWithAReasonForOtherConditionsFidelitiesAndOutOfBou
 TEST(BenchmarkRegistry, ListsNamesAndRejectsUnknownNamesAndDimensions) {
   const std::vector<std::string> expected = {
       "branin",   "goldstein-price", "hartmann3", "hartmann6",
-      "ishigami", "rosenbrock",      "zdt1",      "zdt2"};
+      "ishigami", "rosenbrock",      "zdt1",      "zdt2",
+      "dtlz2"};
   EXPECT_EQ(BenchmarkNames(), expected);
   try {
     MakeBenchmarkEvaluator("brannin");
@@ -311,6 +318,25 @@ TEST(BenchmarkRegistry, ListsNamesAndRejectsUnknownNamesAndDimensions) {
   EXPECT_TRUE(std::isnan(FindBenchmarkInfo("zdt1").optimum_value));
   EXPECT_EQ(FindBenchmarkInfo("zdt1").default_dimension, 30);
   EXPECT_EQ(FindBenchmarkInfo("branin").pareto_front, nullptr);
+}
+
+TEST(Dtlz2, PointsWithCentredTailLieOnTheUnitSphereWithTheClosedFormObjectives) {
+  // Deb, Thiele, Laumanns & Zitzler (2002): with x_i = 0.5 for i >= m, g = 0 and f is the point
+  // (cos a cos b, cos a sin b, sin a) of the unit sphere, a = x1 pi/2, b = x2 pi/2 (m = 3).
+  auto e = MakeBenchmarkEvaluator("dtlz2", 6, 3);
+  EXPECT_EQ(e->Identity(), "benchmark:dtlz2:d=6:m=3:v1");
+  ASSERT_EQ(e->Outputs().size(), 3u);
+  const std::vector<double> x = {0.3, 0.8, 0.5, 0.5, 0.5, 0.5};
+  const EvaluationResult r = e->Evaluate(e->Space().MakeVector(x), Condition{}, Fidelity{});
+  ASSERT_TRUE(r.ok()) << r.reason;
+  const double a = 0.3 * kPi / 2, b = 0.8 * kPi / 2;
+  EXPECT_NEAR(r.Output("f1"), std::cos(a) * std::cos(b), kExactAbsTol);
+  EXPECT_NEAR(r.Output("f2"), std::cos(a) * std::sin(b), kExactAbsTol);
+  EXPECT_NEAR(r.Output("f3"), std::sin(a), kExactAbsTol);
+  auto two = MakeBenchmarkEvaluator("dtlz2", 4, 2);
+  EXPECT_EQ(two->Outputs().size(), 2u);
+  EXPECT_THROW(MakeBenchmarkEvaluator("dtlz2", 2, 3), SpecError);
+  EXPECT_THROW(MakeBenchmarkEvaluator("branin", 0, 3), SpecError);
 }
 
 }  // namespace

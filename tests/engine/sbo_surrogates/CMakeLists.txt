@@ -3,3 +3,4 @@ rotorstudy_test(sbo_kriging_test SOURCES kriging_test.cc LIBS rotorstudy_engine_
 rotorstudy_test(sbo_surrogate_models_test SOURCES other_models_test.cc LIBS rotorstudy_engine_sbo LABELS fast)
 rotorstudy_test(sbo_validation_test SOURCES validation_test.cc LIBS rotorstudy_engine_sbo LABELS fast)
 rotorstudy_test(sbo_kriging_accuracy_test SOURCES kriging_accuracy_test.cc LIBS rotorstudy_engine_sbo LABELS slow)
+rotorstudy_test(sbo_kriging_nugget_test SOURCES kriging_nugget_test.cc LIBS rotorstudy_engine_sbo LABELS fast)
