@@ -46,5 +46,23 @@ TEST(EgoRunSettings, FrozenSettingsNameTheMethodAndOldRecordsResumeWithTheModifi
   EXPECT_FALSE(old.WeightedSum());
 }
 
+TEST(EgoRunSettings, RecordsWithoutTheModelKeysResumeWithOrdinaryUntransformedKriging) {
+  // Issue 19: runs recorded before surrogate / response_transform / nugget were frozen ran
+  // ordinary kriging of the objective as it is, with the condition-number nugget.
+  EgoRunSettings s;
+  s.objectives = {{"f", "default"}};
+  s.spec.surrogate = "kriging-general";
+  nlohmann::json j = s.ToJson();
+  EXPECT_EQ(j.at("response_transform"), "auto");
+  const sbo::EgoSettings now = MakeBaseEgoSettings(EgoRunSettings::FromJson(j));
+  EXPECT_EQ(now.surrogate, "kriging-general");
+  EXPECT_EQ(now.response_transform, sbo::TransformChoice::kAuto);
+  for (const char* key : {"surrogate", "response_transform", "nugget"}) j.erase(key);
+  const sbo::EgoSettings old = MakeBaseEgoSettings(EgoRunSettings::FromJson(j));
+  EXPECT_EQ(old.surrogate, "kriging");
+  EXPECT_EQ(old.response_transform, sbo::TransformChoice::kNone);
+  EXPECT_FALSE(old.fit.kriging.estimate_nugget);
+}
+
 }  // namespace
 }  // namespace rotorstudy::app
