@@ -283,7 +283,13 @@ class ReportChecks(unittest.TestCase):
         self.assertIn("Fan plot of evaluation", rotor)
         self.assertIn("vibratory hub forces", rotor)
         self.assertIn("270° retreating", rotor)
-        self.assertIn("no carpet-plane noise map", rotor)
+        # The BVI condition's acoustics: the carpet map and the microphone record, in their own
+        # section and not repeated under the best design's plots.
+        noise = rotor[rotor.index('<section id="noise">'):rotor.index('<section id="hhc">')]
+        self.assertIn('<g class="cells">', noise)
+        self.assertIn("advancing side", noise)
+        self.assertIn("pressure at the skid microphone", noise)
+        self.assertEqual(rotor.count('<g class="cells">'), 1)
         # Units on the parallel-coordinates axes of the rotor's variables.
         self.assertRegex(rotor, r'class="pc-label"[^>]*>t1_068 \[m\]<')
 

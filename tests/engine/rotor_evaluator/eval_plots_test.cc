@@ -24,6 +24,12 @@ std::string Read(const std::string& path) {
   return s.str();
 }
 
+int CountOf(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
 TEST(EvalPlots, WritesHubLoadTipAndDiskPlots) {
   problem::RotorEvaluator e(1, rotor::BaselineVariant::kTable9_1);
   Condition c;
@@ -36,13 +42,20 @@ TEST(EvalPlots, WritesHubLoadTipAndDiskPlots) {
                        ("rotorstudy_eval_plots_" +
                         std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
   const std::vector<std::string> files = WriteEvaluationPlots(r.detail_json, dir.string(), "bvi");
-  ASSERT_EQ(files.size(), 5u);
+  // Hub forces, hub moments, tip deflection, two disk plots, and at the BVI condition the carpet
+  // map and the microphone record.
+  ASSERT_EQ(files.size(), 7u);
   for (const std::string& f : files) {
     const std::string text = Read(f);
     EXPECT_NE(text.find("<svg"), std::string::npos) << f;
     EXPECT_NE(text.find("</svg>"), std::string::npos) << f;
   }
   EXPECT_NE(Read((dir / "hub_forces.svg").string()).find("F_Z"), std::string::npos);
+  const std::string carpet = Read((dir / "carpet_bvispl.svg").string());
+  EXPECT_EQ(CountOf(carpet, "<rect x="), 17 * 17 + 1 + 64);  // cells, frame, colour bar
+  EXPECT_NE(carpet.find("class=\"disk\""), std::string::npos);
+  EXPECT_NE(carpet.find("flight"), std::string::npos);
+  EXPECT_NE(Read((dir / "microphone_pressure.svg").string()).find("loading"), std::string::npos);
   fs::remove_all(dir);
   EXPECT_TRUE(
       WriteEvaluationPlots("{\"forward_flight\": {\"status\": \"skipped\"}}", dir.string(), "x")
