@@ -43,12 +43,12 @@ check_common() {  # check_common RUN
     expect "run $run: study $study exists" "SELECT count(*) FROM study WHERE name = '$study'" 1
     [[ $(count "$study" all) -gt 0 ]] || fail "run $run: $study has no evaluation"
     if [[ $study == demo-rotor-ego ]]; then
-      # A rotor design whose wake–trim fixed point does not converge is a failed evaluation with
-      # its residuals (docs/physics.md §4.4): finished, never queued or silent.
+      # A rotor design whose wake–trim fixed point or trim does not converge is a failed
+      # evaluation with its residuals (docs/physics.md §4.4): finished, never queued or silent.
       [[ $(count "$study" all) == $(($(count "$study" 2) + $(count "$study" 3))) ]] ||
         fail "run $run: $study has unfinished evaluations: $(count "$study" all) in all, $(count "$study" 2) done, $(count "$study" 3) failed"
-      expect "run $run: every failed rotor evaluation says why the wake did not converge" \
-        "SELECT count(*) FROM evaluation e JOIN study s USING (study_id) JOIN result r USING (evaluation_id) WHERE s.name = 'demo-rotor-ego' AND e.status = 3 AND r.reason NOT LIKE 'wake-trim fixed point not converged%'" 0
+      expect "run $run: every failed rotor evaluation says why the wake or the trim did not converge" \
+        "SELECT count(*) FROM evaluation e JOIN study s USING (study_id) JOIN result r USING (evaluation_id) WHERE s.name = 'demo-rotor-ego' AND e.status = 3 AND r.reason NOT LIKE 'wake-trim fixed point not converged%' AND r.reason NOT LIKE 'trim not converged%'" 0
     else
       [[ $(count "$study" all) == $(count "$study" 2) ]] ||
         fail "run $run: $study has evaluations that are not done: $(count "$study" all) in all, $(count "$study" 2) done"
