@@ -43,21 +43,6 @@ std::string Diverging(double t) {
   return fmt::format("#{:02x}{:02x}{:02x}", r, g, b);
 }
 
-std::string Escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    if (c == '&')
-      out += "&amp;";
-    else if (c == '<')
-      out += "&lt;";
-    else if (c == '>')
-      out += "&gt;";
-    else
-      out += c;
-  }
-  return out;
-}
-
 void WriteText(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
   if (!out) throw InputError(fmt::format("cannot write the plot '{}'", path));

@@ -13,20 +13,6 @@ namespace rotorstudy::cli {
 
 namespace {
 
-// A sequential dark-blue → yellow scale (viridis-like anchors) for t in [0, 1].
-std::string Sequential(double t) {
-  static const double anchors[5][3] = {
-      {68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}};
-  t = std::clamp(t, 0.0, 1.0) * 4.0;
-  const int i = std::min(3, static_cast<int>(t));
-  const double u = t - i;
-  int c[3];
-  for (int k = 0; k < 3; ++k) {
-    c[k] = static_cast<int>(std::lround(anchors[i][k] + (anchors[i + 1][k] - anchors[i][k]) * u));
-  }
-  return fmt::format("#{:02x}{:02x}{:02x}", c[0], c[1], c[2]);
-}
-
 std::vector<double> Numbers(const nlohmann::json& j, const char* what) {
   if (!j.is_array())
     throw InputError(fmt::format("evaluation detail: noise {} is not a list", what));
@@ -63,7 +49,7 @@ std::string RenderCarpetSvg(const std::vector<double>& x, const std::vector<doub
       "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\" viewBox=\"0 0 {} {}\" "
       "font-family=\"sans-serif\" font-size=\"13\">\n<rect width=\"100%\" height=\"100%\" "
       "fill=\"white\"/>\n<text x=\"{}\" y=\"28\" font-size=\"15\">{}</text>\n",
-      width, height, width, height, left, title);
+      width, height, width, height, left, Escape(title));
   // Cells: each point fills the rectangle halfway to its neighbours.
   auto edge = [](const std::vector<double>& v, std::size_t i, bool upper) {
     if (upper) return i + 1 < v.size() ? 0.5 * (v[i] + v[i + 1]) : v[i];
@@ -79,7 +65,7 @@ std::string RenderCarpetSvg(const std::vector<double>& x, const std::vector<doub
           "<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" "
           "fill=\"{}\"><title>x/R "
           "{:.2f}, y/R {:.2f}: {:.1f} dB</title></rect>\n",
-          xa, ya, xb - xa, yb - ya, std::isfinite(l) ? Sequential((l - lo) / (hi - lo)) : "#ccc",
+          xa, ya, xb - xa, yb - ya, std::isfinite(l) ? Viridis((l - lo) / (hi - lo)) : "#ccc",
           x[ix], y[iy], l);
     }
   }
@@ -150,7 +136,7 @@ std::string RenderCarpetSvg(const std::vector<double>& x, const std::vector<doub
     const double t0 = k / 64.0;
     s += fmt::format(
         "<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{}\" height=\"{:.2f}\" fill=\"{}\"/>\n", bx,
-        top + side * (1.0 - (k + 1) / 64.0), bw, side / 64.0 + 0.5, Sequential(t0 + 0.5 / 64.0));
+        top + side * (1.0 - (k + 1) / 64.0), bw, side / 64.0 + 0.5, Viridis(t0 + 0.5 / 64.0));
   }
   const double step = hi - lo > 20 ? 5.0 : 2.0;
   for (double t = std::ceil(lo / step) * step; t <= hi + 1e-9; t += step) {
@@ -197,9 +183,33 @@ std::vector<std::pair<std::string, std::string>> RenderNoisePlots(const nlohmann
     for (std::size_t i = 0; i < total.size() && i < thickness.size(); ++i) {
       total[i] = thickness[i] + loading[i];
     }
-    plot.series.push_back({"total", t, total, "#222222"});
-    plot.series.push_back({"loading", t, loading, "#d1495b", true});
-    plot.series.push_back({"thickness", t, thickness, "#2e86ab", true});
+    {
+      PlotSeries series;
+      series.name = "total";
+      series.x = t;
+      series.y = total;
+      series.color = "#222222";
+      series.dashed = false;
+      plot.series.push_back(std::move(series));
+    }
+    {
+      PlotSeries series;
+      series.name = "loading";
+      series.x = t;
+      series.y = loading;
+      series.color = "#d1495b";
+      series.dashed = true;
+      plot.series.push_back(std::move(series));
+    }
+    {
+      PlotSeries series;
+      series.name = "thickness";
+      series.x = t;
+      series.y = thickness;
+      series.color = "#2e86ab";
+      series.dashed = true;
+      plot.series.push_back(std::move(series));
+    }
     plots.emplace_back("microphone_pressure.svg", RenderSvg(plot));
   } catch (const nlohmann::json::exception& e) {
     throw InputError(fmt::format("evaluation detail: malformed noise object: {}", e.what()));

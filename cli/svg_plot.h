@@ -44,6 +44,11 @@ struct LinePlot {
   int height_px = 500;
 };
 
+// Viridis-like sequential colour for t in [0, 1] (dark blue → green → yellow), as #rrggbb.
+std::string Viridis(double t);
+// Escapes &, <, > and " for SVG/HTML text and attributes.
+std::string Escape(const std::string& text);
+
 // The SVG document. Points outside the axis ranges are clipped; on a log axis non-positive
 // values are dropped. The plot area is the <rect class="frame">.
 std::string RenderSvg(const LinePlot& plot);

@@ -1,17 +1,16 @@
-// Small text helpers of the HTML report: escaping, numbers, units, a sequential colour map.
+// Small text helpers of the HTML report: numbers and units (escaping and the sequential colour
+// map are svg_plot.h's).
 #pragma once
 
 #include <string>
 
+#include "cli/svg_plot.h"  // Escape, Viridis
+
 namespace rotorstudy::cli {
 
-// Escapes &, <, > and " for HTML text and attributes.
-std::string Escape(const std::string& text);
 // "name [units]" ("[-]" for nondimensional or unknown units).
 std::string WithUnits(const std::string& name, const std::string& units);
 // A compact number (4 significant digits; "–" for NaN).
 std::string ShortNumber(double value);
-// Viridis-like sequential colour for t in [0, 1] (dark blue → green → yellow), as #rrggbb.
-std::string Viridis(double t);
 
 }  // namespace rotorstudy::cli

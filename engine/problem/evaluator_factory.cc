@@ -107,10 +107,7 @@ ResolvedStudy ResolveStudy(const StudySpec& spec) {
     // margin, and the stress margin when [constraints] stress = true.
     for (const auto& o : study.outputs) {
       const bool margin = o.name.rfind("margin_", 0) == 0 && o.name != "margin_structural";
-      // margin_noise only when [noise] j_n_limit asks for it.
-      const bool noise_margin = o.name == "margin_noise";
-      if ((margin && o.name != "margin_stress" && !noise_margin) ||
-          (noise_margin && spec.noise.j_n_limit_pa > 0.0) || o.name == "stability_margin" ||
+      if ((margin && o.name != "margin_stress") || o.name == "stability_margin" ||
           (o.name == "margin_stress" && spec.stress_constraint)) {
         study.constraints.push_back(o.name);
       }

@@ -41,7 +41,7 @@ bool RotorEvaluatorOptions::IsValid(std::string* why) const {
   return f.empty();
 }
 
-std::vector<OutputSpec> RotorOutputSpecs(bool flaps) {
+std::vector<OutputSpec> RotorOutputSpecs(bool flaps, bool noise_margin) {
   std::vector<OutputSpec> specs = StructuralOutputSpecs();
   specs.push_back({"stability_margin", "-",
                    "hover stability: max over modes f1..t2 of Re(s)/Omega + 0.01 (Eq. 7.9, <= 0 "
@@ -118,9 +118,9 @@ std::vector<OutputSpec> RotorOutputSpecs(bool flaps) {
         {fmt::format("nh{:02d}", h), "Pa",
          fmt::format("amplitude of BPF harmonic {} at the skid microphone (Eq. 7.67)", h)});
   }
-  specs.push_back({"margin_noise", "-",
-                   "j_n / j_n_limit - 1 (noise constraint, <= 0 feasible; only with [noise] "
-                   "j_n_limit)"});
+  if (noise_margin) {
+    specs.push_back({"margin_noise", "-", "j_n / j_n_limit - 1 (noise constraint, <= 0 feasible)"});
+  }
   if (flaps) AppendFlapOutputSpecs(&specs);
   return specs;
 }
@@ -145,18 +145,20 @@ std::string RotorEvaluator::Identity() const {
     if (f.forward_flight) levels += " " + f.Canonical();
   }
   return fmt::format(
-      "rotor/{} [{}] cw={} cdf={} xfa={} zfa={} xfc={} zfc={} xt={} zt={} ct_stability={} "
-      "zeta_min={} margin_modes={} damping={} stability_model=({},{},{},{},{},{}) allowable={} "
-      "skip_infeasible={}{} {}",
-      kRotorModelVersion, structure_.Identity(), FormatExact(a.weight_coefficient),
-      FormatExact(a.fuselage_drag_coefficient), FormatExact(a.xfa), FormatExact(a.zfa),
-      FormatExact(a.xfc), FormatExact(a.zfc), FormatExact(a.tail_rotor_arm),
-      FormatExact(a.tail_rotor_height), FormatExact(s.thrust_coefficient),
-      FormatExact(s.min_damping), margin_modes, damping, FormatExact(s.model.lift_curve_slope),
-      FormatExact(s.model.profile_drag), FormatExact(s.model.root_cutout),
-      static_cast<int>(s.model.spacing), s.model.num_strips, static_cast<int>(s.aerodynamics),
-      FormatExact(options_.stress.allowable_pa), options_.skip_forward_flight_when_infeasible,
-      levels, options_.noise.Canonical()) +
+             "rotor/{} [{}] cw={} cdf={} xfa={} zfa={} xfc={} zfc={} xt={} zt={} ct_stability={} "
+             "zeta_min={} margin_modes={} damping={} stability_model=({},{},{},{},{},{}) "
+             "allowable={} "
+             "skip_infeasible={}{} {}",
+             kRotorModelVersion, structure_.Identity(), FormatExact(a.weight_coefficient),
+             FormatExact(a.fuselage_drag_coefficient), FormatExact(a.xfa), FormatExact(a.zfa),
+             FormatExact(a.xfc), FormatExact(a.zfc), FormatExact(a.tail_rotor_arm),
+             FormatExact(a.tail_rotor_height), FormatExact(s.thrust_coefficient),
+             FormatExact(s.min_damping), margin_modes, damping,
+             FormatExact(s.model.lift_curve_slope), FormatExact(s.model.profile_drag),
+             FormatExact(s.model.root_cutout), static_cast<int>(s.model.spacing),
+             s.model.num_strips, static_cast<int>(s.aerodynamics),
+             FormatExact(options_.stress.allowable_pa),
+             options_.skip_forward_flight_when_infeasible, levels, options_.noise.Canonical()) +
          FlapIdentity(options_.flaps);
 }
 
@@ -193,7 +195,7 @@ std::vector<double> RotorEvaluator::CheapConstraintValuesOf(const DesignVector& 
 }
 
 std::vector<OutputSpec> RotorEvaluator::Outputs() const {
-  return RotorOutputSpecs(options_.flaps.present());
+  return RotorOutputSpecs(options_.flaps.present(), options_.noise.j_n_limit_pa > 0.0);
 }
 
 // The pipeline (rotor_evaluation_stages.h): the condition and fidelity are checked first (they

@@ -21,8 +21,8 @@
 
 #include "engine/core/evaluator.h"
 #include "engine/problem/rotor/rotor_fidelity.h"
-#include "engine/problem/rotor/rotor_noise_settings.h"
 #include "engine/problem/rotor/rotor_flaps.h"
+#include "engine/problem/rotor/rotor_noise_settings.h"
 #include "engine/problem/rotor/structure_evaluator.h"
 #include "engine/rotor/aeroelastic/aeroelastic_model.h"
 #include "engine/rotor/response/forward_flight.h"
@@ -50,7 +50,8 @@ struct RotorEvaluatorOptions {
 // Names, units and descriptions of every output, in order: StructuralOutputSpecs(), then the
 // hover-stability outputs, then the forward-flight outputs (absent when skipped), then the noise
 // outputs (only where RotorNoiseSettings applies), then — with flaps — the flap outputs.
-std::vector<OutputSpec> RotorOutputSpecs(bool flaps = false);
+// margin_noise is among them only with a noise limit ([noise] j_n_limit).
+std::vector<OutputSpec> RotorOutputSpecs(bool flaps = false, bool noise_margin = false);
 
 class RotorEvaluator : public Evaluator {
  public:

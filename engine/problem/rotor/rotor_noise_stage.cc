@@ -12,18 +12,6 @@ namespace rotorstudy::problem {
 
 namespace ac = rotor::acoustics;
 
-namespace {
-
-// The rotating hub frame at azimuth ψ turned into the non-rotating hub frame (rotation by ψ about
-// k̂, as RotatingToFixed).
-Eigen::Matrix3d RotatingToFixedMatrix(double psi) {
-  Eigen::Matrix3d r;
-  r << std::cos(psi), -std::sin(psi), 0.0, std::sin(psi), std::cos(psi), 0.0, 0.0, 0.0, 1.0;
-  return r;
-}
-
-}  // namespace
-
 StageResult NoiseStage(const RotorDesignContext&, RotorEvaluationState& state) {
   const RotorNoiseSettings& settings = state.options->noise;
   if (!settings.AppliesTo(state.condition_name)) return std::nullopt;
@@ -42,7 +30,11 @@ StageResult NoiseStage(const RotorDesignContext&, RotorEvaluationState& state) {
   }
   std::vector<ac::SectionPose> poses(static_cast<std::size_t>(n) * ns);
   for (int k = 0; k < n; ++k) {
-    const Eigen::Matrix3d to_fixed = RotatingToFixedMatrix(ff.psi[k]);
+    // Rotating → non-rotating hub frame: a turn by ψ about k̂ (as RotatingToFixed; written out
+    // rather than Eigen::AngleAxisd, whose product differs in the last bits of the stored outputs).
+    const double c = std::cos(ff.psi[k]), sn = std::sin(ff.psi[k]);
+    Eigen::Matrix3d to_fixed;
+    to_fixed << c, -sn, 0.0, sn, c, 0.0, 0.0, 0.0, 1.0;
     for (int i = 0; i < ns; ++i) {
       const rotor::StripAcousticSample& s = ff.acoustic_sources[k][i];
       ac::SectionPose& p = poses[static_cast<std::size_t>(k) * ns + i];

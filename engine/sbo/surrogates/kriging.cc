@@ -149,6 +149,20 @@ double NloptCallback(unsigned n, const double* x, double* grad, void* data) {
   return (*obj)(x, grad, static_cast<int>(n));
 }
 
+// The local stage of a likelihood fit: L-BFGS with the analytic gradient inside [lo, hi], with
+// the options' evaluation budget and tolerance.
+nlopt::opt LocalLikelihoodOptimizer(int np, const std::vector<double>& lo,
+                                    const std::vector<double>& hi, MleObjective* objective,
+                                    int max_evaluations, double tolerance) {
+  nlopt::opt local(nlopt::LD_LBFGS, static_cast<unsigned>(np));
+  local.set_lower_bounds(lo);
+  local.set_upper_bounds(hi);
+  local.set_min_objective(NloptCallback, objective);
+  local.set_maxeval(max_evaluations);
+  local.set_ftol_abs(tolerance);
+  return local;
+}
+
 std::vector<double> Clip(std::vector<double> x, const std::vector<double>& lo,
                          const std::vector<double>& hi) {
   for (std::size_t i = 0; i < x.size(); ++i) x[i] = std::clamp(x[i], lo[i], hi[i]);
@@ -282,12 +296,8 @@ FitSummary KrigingSurrogate::DoFit(const FitOptions& all_options, std::uint64_t 
   std::vector<std::string> local_results;
   for (std::size_t c2 = 0; c2 < candidates.size() && starts < o.local_starts; ++c2) {
     ++starts;
-    nlopt::opt local(nlopt::LD_LBFGS, static_cast<unsigned>(np));
-    local.set_lower_bounds(lo);
-    local.set_upper_bounds(hi);
-    local.set_min_objective(NloptCallback, &objective);
-    local.set_maxeval(o.local_max_evaluations);
-    local.set_ftol_abs(o.local_tolerance);
+    nlopt::opt local = LocalLikelihoodOptimizer(np, lo, hi, &objective, o.local_max_evaluations,
+                                                o.local_tolerance);
     std::vector<double> x = candidates[c2].second;
     double fx = 0.0;
     nlopt::result r = nlopt::FAILURE;
@@ -360,12 +370,8 @@ bool KrigingSurrogate::FitNugget(const std::vector<double>& phi0, double value0,
   std::stable_sort(starts.begin(), starts.end(),
                    [](const auto& l, const auto& r) { return l.first < r.first; });
   for (std::size_t c = 0; c < starts.size() && c < 2; ++c) {
-    nlopt::opt local(nlopt::LD_LBFGS, static_cast<unsigned>(np));
-    local.set_lower_bounds(lo);
-    local.set_upper_bounds(hi);
-    local.set_min_objective(NloptCallback, &objective);
-    local.set_maxeval(o.local_max_evaluations);
-    local.set_ftol_abs(o.local_tolerance);
+    nlopt::opt local = LocalLikelihoodOptimizer(np, lo, hi, &objective, o.local_max_evaluations,
+                                                o.local_tolerance);
     std::vector<double> x = starts[c].second;
     double fx = 0.0;
     try {

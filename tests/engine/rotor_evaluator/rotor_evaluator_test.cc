@@ -33,9 +33,7 @@ TEST(RotorEvaluator, BaselineAtBviGivesEveryOutputInDeclaredOrder) {
   RotorEvaluator e(1, rotor::BaselineVariant::kTable9_1);
   const EvaluationResult r = e.Evaluate(e.problem().configuration().Baseline(), Bvi(), Fast());
   ASSERT_TRUE(r.ok()) << r.reason;
-  std::vector<OutputSpec> specs = e.Outputs();
-  // margin_noise exists only with [noise] j_n_limit.
-  std::erase_if(specs, [](const OutputSpec& o) { return o.name == "margin_noise"; });
+  const std::vector<OutputSpec> specs = e.Outputs();
   ASSERT_EQ(r.outputs.size(), specs.size());
   for (std::size_t i = 0; i < specs.size(); ++i) {
     EXPECT_EQ(r.outputs[i].first, specs[i].name);
