@@ -183,33 +183,18 @@ std::vector<std::pair<std::string, std::string>> RenderNoisePlots(const nlohmann
     for (std::size_t i = 0; i < total.size() && i < thickness.size(); ++i) {
       total[i] = thickness[i] + loading[i];
     }
-    {
+    auto add = [&](const char* name, const std::vector<double>& y, const char* color, bool dashed) {
       PlotSeries series;
-      series.name = "total";
+      series.name = name;
       series.x = t;
-      series.y = total;
-      series.color = "#222222";
-      series.dashed = false;
+      series.y = y;
+      series.color = color;
+      series.dashed = dashed;
       plot.series.push_back(std::move(series));
-    }
-    {
-      PlotSeries series;
-      series.name = "loading";
-      series.x = t;
-      series.y = loading;
-      series.color = "#d1495b";
-      series.dashed = true;
-      plot.series.push_back(std::move(series));
-    }
-    {
-      PlotSeries series;
-      series.name = "thickness";
-      series.x = t;
-      series.y = thickness;
-      series.color = "#2e86ab";
-      series.dashed = true;
-      plot.series.push_back(std::move(series));
-    }
+    };
+    add("total", total, "#222222", false);
+    add("loading", loading, "#d1495b", true);
+    add("thickness", thickness, "#2e86ab", true);
     plots.emplace_back("microphone_pressure.svg", RenderSvg(plot));
   } catch (const nlohmann::json::exception& e) {
     throw InputError(fmt::format("evaluation detail: malformed noise object: {}", e.what()));

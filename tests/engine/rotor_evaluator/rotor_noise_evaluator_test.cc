@@ -2,7 +2,9 @@
 // the result carries j_n, j_n_smooth, the loudest carpet point, the microphone's BVI level and
 // NH06–NH17, and the detail the carpet map and the microphone record; where they do not, no noise
 // outputs exist. Recording the acoustic sources must not perturb the solution, J_N must follow
-// Eq. 7.2 over the stored carpet map, and every setting is part of the identity.
+// Eq. 7.2 over the stored carpet map (a consistency check of output and detail, not a
+// validation: tests/validation/response/baseline_noise_test.cc and tests/engine/rotor_acoustics
+// hold those), and every setting is part of the identity.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 

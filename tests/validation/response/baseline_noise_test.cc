@@ -6,6 +6,8 @@
 //   (van der Wall et al., 2003) have their strongest BVI lobe;
 // - the panel path (NACA 0012 surface, flat-plate chordwise loading) confirms the compact one used
 //   at fast and standard: loudest level within 0.5 dB, J_N within 5 % (measured: 0.003 dB, 0.03 %).
+//   This part is a consistency check of two representations through the same kernels (each
+//   validated against exact fields in tests/engine/rotor_acoustics), not an outside reference.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
