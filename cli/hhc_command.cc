@@ -23,7 +23,7 @@ namespace rotorstudy::cli {
 namespace {
 
 struct HhcRunArgs {
-  std::string spec, design, point, condition, fidelity, plot_dir, control;
+  std::string spec, design, point, condition, fidelity, plot_dir, control, noise_observers;
   std::vector<std::string> flap;
   double w_alpha = NAN;
   int updates = -1;
@@ -31,18 +31,22 @@ struct HhcRunArgs {
 };
 
 void PrintHistory(const nlohmann::json& hhc) {
-  TablePrinter table({"update", "cost", "c_wu", "peak_deg", "j_v", "j_p", "wake_updates",
-                      "wake_residual", "trim_residual", "revolutions"});
+  TablePrinter table({"update", "accepted", "cost", "c_wu", "peak_deg", "j_v", "j_p",
+                      "wake_updates", "wake_residual", "trim_residual", "revolutions"});
   for (const auto& u : hhc.at("updates")) {
-    table.Add({IntCell(u.at("update").get<long long>()), RealCell(u.at("cost").get<double>()),
-               RealCell(u.at("c_wu").get<double>()), RealCell(u.at("peak_deg").get<double>()),
-               RealCell(u.at("j_v").get<double>()), RealCell(u.at("j_p").get<double>()),
-               IntCell(u.at("wake_updates").get<long long>()),
+    table.Add({IntCell(u.at("update").get<long long>()),
+               TextCell(u.value("accepted", 1.0) != 0.0 ? "yes" : "no"),
+               RealCell(u.at("cost").get<double>()), RealCell(u.at("c_wu").get<double>()),
+               RealCell(u.at("peak_deg").get<double>()), RealCell(u.at("j_v").get<double>()),
+               RealCell(u.at("j_p").get<double>()), IntCell(u.at("wake_updates").get<long long>()),
                RealCell(u.at("wake_residual").get<double>()),
                RealCell(u.at("trim_residual").get<double>()),
                IntCell(u.at("revolutions").get<long long>())});
   }
   table.Print(std::cout, OutputFormat::kTable);
+  if (hhc.contains("final_update")) {
+    std::cout << fmt::format("final input: update {}\n", hhc.at("final_update").get<int>());
+  }
 }
 
 void PrintOutcome(const EvaluationResult& r) {
@@ -77,6 +81,7 @@ void Run(GlobalOptions& options, const HhcRunArgs& args) {
   active.control = args.control;
   if (!std::isnan(args.w_alpha)) active.w_alpha = args.w_alpha;
   if (args.updates >= 0) active.updates = args.updates;
+  if (!args.noise_observers.empty()) active.noise_observers = args.noise_observers;
   if (!args.condition.empty()) active.conditions.clear();  // the run is at the named condition
   std::string why;
   if (!active.IsValid(&why)) throw UsageError(why);
@@ -156,6 +161,10 @@ void SetupHhc(CLI::App& command, GlobalOptions& options) {
                   "weight of vibration in a combined control, 0..1 (Eqs. 7.73-7.74)");
   run->add_option("--updates", args->updates,
                   "controller updates (default: the spec's, else 8, or 15 with power)");
+  run->add_option("--noise-observers", args->noise_observers,
+                  "where noise control listens: microphone (NH06-NH17 at the skid, Eq. 7.67) "
+                  "or carpet (the BVI band at the carpet's loud points); default: the spec's, "
+                  "else microphone");
   run->add_option("--condition", args->condition, "condition name (default: the first)");
   run->add_option("--fidelity", args->fidelity, "fidelity level (default: the spec's)");
   run->add_option("--flap", args->flap,

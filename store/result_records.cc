@@ -21,7 +21,8 @@ const std::map<std::string, std::set<std::string>>& KnownTables() {
   static const std::map<std::string, std::set<std::string>> tables = {
       {"hhc_update",
        {"update_index", "cost", "c_wu", "peak_deg", "j_v", "j_p", "wake_updates", "wake_residual",
-        "trim_residual", "periodicity_residual", "revolutions", "u_deg", "z", "z_predicted"}},
+        "trim_residual", "periodicity_residual", "revolutions", "u_deg", "z", "z_predicted",
+        "accepted", "step_factor"}},
       {"hhc_transfer", {"kind", "n_rows", "n_cols", "matrix"}},
   };
   return tables;

@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/control/flap_input.h"
@@ -40,21 +41,29 @@ void CheckHhcSettings(const HhcSettings& s) {
 }
 
 Eigen::VectorXd OptimalInput(const Eigen::MatrixXd& transfer, const Eigen::MatrixXd& q, double c_wu,
-                             const Eigen::VectorXd& z, const Eigen::VectorXd& u) {
-  const Eigen::VectorXd z0 = z - transfer * u;  // the model's response to no input
+                             const Eigen::VectorXd& z, const Eigen::VectorXd& u,
+                             const Eigen::VectorXd& curvature) {
   const Eigen::MatrixXd tq = transfer.transpose() * q;
   Eigen::MatrixXd a = tq * transfer;
   a.diagonal().array() += c_wu;
-  return -a.ldlt().solve(tq * z0);
+  if (curvature.size() == 0) {
+    const Eigen::VectorXd z0 = z - transfer * u;  // the model's response to no input
+    return -a.ldlt().solve(tq * z0);
+  }
+  a.diagonal() += curvature;
+  return u - a.ldlt().solve(tq * z + c_wu * u);
 }
 
 double TuneWeight(const Eigen::MatrixXd& transfer, const Eigen::MatrixXd& q,
                   const Eigen::VectorXd& z, const Eigen::VectorXd& u, double flap_limit_deg,
-                  double band) {
-  auto peak = [&](double c) { return PeakDeflectionDeg(OptimalInput(transfer, q, c, z, u)); };
-  // Bracket on the scale of TᵀQT: from 1e-12 to 1e12 of its mean diagonal. The lower end keeps
-  // the model's problem well posed when there are more inputs than independent outputs.
-  const Eigen::MatrixXd a = transfer.transpose() * q * transfer;
+                  double band, const Eigen::VectorXd& curvature) {
+  auto peak = [&](double c) {
+    return PeakDeflectionDeg(OptimalInput(transfer, q, c, z, u, curvature));
+  };
+  // Bracket on the scale of TᵀQT (+ K): from 1e-12 to 1e12 of its mean diagonal. The lower end
+  // keeps the model's problem well posed when there are more inputs than independent outputs.
+  Eigen::MatrixXd a = transfer.transpose() * q * transfer;
+  if (curvature.size() > 0) a.diagonal() += curvature;
   const double scale = std::max(a.trace() / static_cast<double>(a.rows()), 1e-300);
   const double floor = scale * 1e-12;
   if (peak(floor) <= flap_limit_deg * (1.0 + band)) return floor;
@@ -94,7 +103,7 @@ Eigen::MatrixXd CombinedWeights(const Eigen::MatrixXd& q1, const Eigen::MatrixXd
 
 HhcResult RunHhc(const Plant& plant, const Eigen::VectorXd& u0, const Eigen::MatrixXd& q,
                  const HhcSettings& settings, const std::optional<Eigen::MatrixXd>& transfer,
-                 const Plant* identification) {
+                 const Plant* identification, const UpdateObserver& observer) {
   CheckHhcSettings(settings);
   if (u0.size() == 0 || u0.size() % kInputsPerFlap != 0) {
     throw InputError(fmt::format("the flap input has {} entries, not a multiple of {}", u0.size(),
@@ -118,41 +127,104 @@ HhcResult RunHhc(const Plant& plant, const Eigen::VectorXd& u0, const Eigen::Mat
   const std::optional<Eigen::VectorXd> z_start = call(u0, "the uncontrolled response");
   if (!z_start) return result;
   const double c_start = settings.tune_weight ? 0.0 : settings.weight;
-  result.history.push_back(
-      {0, u0, *z_start, {}, ControlCost(q, c_start, *z_start, u0), c_start, PeakDeflectionDeg(u0)});
+  result.history.push_back({0,
+                            u0,
+                            *z_start,
+                            {},
+                            ControlCost(q, c_start, *z_start, u0),
+                            c_start,
+                            PeakDeflectionDeg(u0),
+                            true,
+                            0.0});
+  if (observer) observer(result.history.back());
   Eigen::MatrixXd t;
+  const std::vector<int>& curved = settings.curvature_outputs;
+  for (int j : curved) {
+    if (j < 0 || j >= q.rows()) {
+      throw InputError(fmt::format("curvature output {} outside z's {} entries", j, q.rows()));
+    }
+  }
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(curved.size()), u0.size());
   if (transfer) {
     t = *transfer;
   } else {
-    // One re-solve per input, each perturbed by the identification step (PHYSICS.md §2.16).
+    // One re-solve per input, each perturbed by the identification step (PHYSICS.md §2.16); with
+    // curvature outputs two, ±step (central differences).
+    const double s = settings.identification_step_deg;
+    const Plant& fd = identification != nullptr ? *identification : plant;
     t.resize(q.rows(), u0.size());
     for (Eigen::Index i = 0; i < u0.size(); ++i) {
       Eigen::VectorXd u = u0;
-      u[i] += settings.identification_step_deg;
-      const auto z = call(u, fmt::format("identifying input {}", i),
-                          identification != nullptr ? *identification : Plant{});
+      u[i] += s;
+      const auto z = call(u, fmt::format("identifying input {}", i), fd);
       if (!z) return result;
-      t.col(i) = (*z - *z_start) / settings.identification_step_deg;
+      if (curved.empty()) {
+        t.col(i) = (*z - *z_start) / s;
+        continue;
+      }
+      u[i] = u0[i] - s;
+      const auto z_minus = call(u, fmt::format("identifying input {} (−step)", i), fd);
+      if (!z_minus) return result;
+      t.col(i) = (*z - *z_minus) / (2.0 * s);
+      for (std::size_t j = 0; j < curved.size(); ++j) {
+        const int k = curved[j];
+        h(static_cast<Eigen::Index>(j), i) =
+            ((*z)[k] - 2.0 * (*z_start)[k] + (*z_minus)[k]) / (s * s);
+      }
     }
   }
+  result.curvature = h;
+  // K = Σ_j Q_jj z_j H_j, each entry at least 0 (a model that would reward deflection by a
+  // negative curvature is no model to trust): OptimalInput's second-order term.
+  auto curvature_term = [&](const Eigen::VectorXd& z) -> Eigen::VectorXd {
+    if (curved.empty()) return {};
+    Eigen::VectorXd k = Eigen::VectorXd::Zero(u0.size());
+    for (std::size_t j = 0; j < curved.size(); ++j) {
+      const int e = curved[j];
+      k += q(e, e) * z[e] * h.row(static_cast<Eigen::Index>(j)).transpose();
+    }
+    return k.cwiseMax(0.0);
+  };
   result.initial_transfer = t;
   Eigen::VectorXd u = u0, z = *z_start;
+  double step = settings.relaxation;
   for (int k = 1; k <= settings.updates; ++k) {
-    const double c = settings.tune_weight
-                         ? TuneWeight(t, q, z, u, settings.flap_limit_deg, settings.limit_band)
-                         : settings.weight;
-    const Eigen::VectorXd target = OptimalInput(t, q, c, z, u);
-    const Eigen::VectorXd next = u + settings.relaxation * (target - u);  // Eqs. 7.70–7.71
-    const Eigen::VectorXd predicted = z + t * (next - u);
+    const Eigen::VectorXd curvature = curvature_term(z);
+    const double c = settings.tune_weight ? TuneWeight(t, q, z, u, settings.flap_limit_deg,
+                                                       settings.limit_band, curvature)
+                                          : settings.weight;
+    const Eigen::VectorXd target = OptimalInput(t, q, c, z, u, curvature);
+    const Eigen::VectorXd next = u + step * (target - u);  // Eqs. 7.70–7.71
+    const Eigen::VectorXd du = next - u;
+    Eigen::VectorXd predicted = z + t * du;
+    for (std::size_t j = 0; j < curved.size(); ++j) {
+      const auto row = h.row(static_cast<Eigen::Index>(j)).transpose();
+      predicted[curved[j]] += 0.5 * du.dot(row.cwiseProduct(du));
+    }
     const auto z_next = call(next, fmt::format("update {}", k));
     if (!z_next) return result;
-    if (settings.broyden && (next - u).norm() > settings.broyden_min_step_deg) {
-      t = BroydenUpdate(t, next - u, *z_next - z);
+    const double cost = ControlCost(q, c, *z_next, next);
+    const bool accepted = !settings.safeguard || cost <= ControlCost(q, c, z, u);
+    if (settings.broyden && du.norm() > settings.broyden_min_step_deg) {
+      t = BroydenUpdate(t, du, *z_next - z);
+      // A curved entry's row is then its slope at the step's middle: carry it to where the
+      // controller stands, the step's end or (rejected) its start.
+      for (std::size_t j = 0; j < curved.size(); ++j) {
+        const auto row = h.row(static_cast<Eigen::Index>(j));
+        t.row(curved[j]) += (accepted ? 0.5 : -0.5) * row.cwiseProduct(du.transpose());
+      }
     }
-    u = next;
-    z = *z_next;
     result.history.push_back(
-        {k, u, z, predicted, ControlCost(q, c, z, u), c, PeakDeflectionDeg(u)});
+        {k, next, *z_next, predicted, cost, c, PeakDeflectionDeg(next), accepted, step});
+    if (observer) observer(result.history.back());
+    if (accepted) {
+      u = next;
+      z = *z_next;
+      result.final_index = result.history.size() - 1;
+      step = std::min(settings.relaxation, 2.0 * step);
+    } else {
+      step *= 0.5;
+    }
   }
   result.transfer = t;
   return result;

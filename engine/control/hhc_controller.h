@@ -26,22 +26,38 @@ struct HhcSettings {
   double identification_step_deg = 0.5;  // finite-difference step of each input
   bool broyden = true;                   // refine T after each update
   double broyden_min_step_deg = 1e-9;    // a smaller ‖Δu‖ skips the Broyden update
+  // Safeguarded updates [INF]: an update whose measured J (with its own c_wu) exceeds the J of
+  // the input it started from is rejected — the controller stays at that input, keeps the
+  // measurement for Broyden's update of T and halves its step factor; an accepted update doubles
+  // the factor back up to α_r. The final input is the last accepted one. A quasi-static linear
+  // model overshoots where the controlled quantity is quadratic in u (power near its optimum) or
+  // where the wake undoes part of a large step; the seed's plain relaxation (false) then
+  // oscillates.
+  bool safeguard = true;
+  // Entries of z whose curvature in u is identified and modelled (the power ratio, quadratic
+  // in the input near its optimum): the identification then takes central differences, ±step
+  // per input (2 n_u calls instead of n_u), which also removes the curvature's bias from T.
+  std::vector<int> curvature_outputs;
 };
 
 // Throws UsageError "HhcSettings.field = value: rule" for settings outside their ranges.
 void CheckHhcSettings(const HhcSettings& settings);
 
 // The optimum of the local model z = z_k + T (u − u_k) (Eq. 7.69):
-// u* = −(TᵀQT + c_wu I)⁻¹ Tᵀ Q (z_k − T u_k).
+// u* = −(TᵀQT + c_wu I)⁻¹ Tᵀ Q (z_k − T u_k). With `curvature` K (a diagonal, n_u entries; empty:
+// none), the model's cost has the added term (u − u_k)ᵀ K (u − u_k) — for an entry z_j with the
+// diagonal curvature H_j, K = Σ_j Q_jj z_j H_j (the second-order term of z_j², Gauss–Newton on
+// the rest): u* = u_k − (TᵀQT + K + c_wu I)⁻¹ (TᵀQ z_k + c_wu u_k).
 Eigen::VectorXd OptimalInput(const Eigen::MatrixXd& transfer, const Eigen::MatrixXd& q, double c_wu,
-                             const Eigen::VectorXd& z, const Eigen::VectorXd& u);
+                             const Eigen::VectorXd& z, const Eigen::VectorXd& u,
+                             const Eigen::VectorXd& curvature = {});
 
 // The c_wu whose OptimalInput has its peak deflection within ±band of the limit, by bisection on
 // log c_wu (monotone: a larger weight gives a smaller input); 1e-12 of TᵀQT's mean diagonal (a
 // regularization only) when the nearly unweighted optimum is within the limit already.
 double TuneWeight(const Eigen::MatrixXd& transfer, const Eigen::MatrixXd& q,
                   const Eigen::VectorXd& z, const Eigen::VectorXd& u, double flap_limit_deg,
-                  double band);
+                  double band, const Eigen::VectorXd& curvature = {});
 
 // Broyden's rank-one update, which makes the new T satisfy the secant condition T Δu = Δz:
 // T + (Δz − T Δu) Δuᵀ / (Δuᵀ Δu).
@@ -72,24 +88,35 @@ struct HhcUpdate {
   double cost = 0.0;          // J with this update's c_wu
   double c_wu = 0.0;
   double peak_deg = 0.0;
+  // The controller moved to this input (always for update 0; false: rejected by the safeguard).
+  bool accepted = true;
+  double step_factor = 0.0;  // the relaxation used for this update (α_r, or less after rejections)
 };
 
 struct HhcResult {
   bool ok = true;
   std::string reason;
   std::vector<HhcUpdate> history;
+  std::size_t final_index = 0;       // history entry of the final input (the last accepted update)
   Eigen::MatrixXd initial_transfer;  // identified (or given) before the first update
-  Eigen::MatrixXd transfer;          // after the last Broyden update
+  // Row per HhcSettings::curvature_outputs entry: the identified ∂²z_j/∂u_i² [z units / deg²].
+  Eigen::MatrixXd curvature;
+  Eigen::MatrixXd transfer;  // after the last Broyden update
   int plant_calls = 0;
 };
 
+// Told of each entry of the history as it is made (update 0 first), e.g. to keep the plant's
+// response of the final input.
+using UpdateObserver = std::function<void(const HhcUpdate&)>;
+
 // Runs the controller from u0: identifies T (n_u + 1 plant calls) unless `transfer` is given,
-// then `settings.updates` relaxed updates, each one plant call. The finite differences of the
+// then `settings.updates` relaxed (and, with `safeguard`, safeguarded) updates, each one plant
+// call. The finite differences of the
 // identification call `identification` when given (a cheaper local model of the same plant,
 // e.g. the rotor with its wake frozen; Broyden's updates then correct T on the plant itself).
 HhcResult RunHhc(const Plant& plant, const Eigen::VectorXd& u0, const Eigen::MatrixXd& q,
                  const HhcSettings& settings,
                  const std::optional<Eigen::MatrixXd>& transfer = std::nullopt,
-                 const Plant* identification = nullptr);
+                 const Plant* identification = nullptr, const UpdateObserver& observer = {});
 
 }  // namespace rotorstudy::control

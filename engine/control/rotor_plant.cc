@@ -47,7 +47,15 @@ std::vector<ControlQuantity> ParseControl(const std::string& name) {
       name));
 }
 
-int ControlVectorSize(ControlQuantity q) { return q == ControlQuantity::kPower ? 1 : 12; }
+const char* ToString(NoiseObservers o) {
+  return o == NoiseObservers::kCarpet ? "carpet" : "microphone";
+}
+
+NoiseObservers ParseNoiseObservers(const std::string& name) {
+  if (name == "microphone") return NoiseObservers::kMicrophone;
+  if (name == "carpet") return NoiseObservers::kCarpet;
+  throw InputError(fmt::format("noise observers '{}': must be microphone or carpet", name));
+}
 
 Eigen::VectorXd VibrationVector(const rotor::ForwardFlightResult& r) {
   Eigen::VectorXd z(12);
@@ -60,36 +68,33 @@ Eigen::VectorXd VibrationVector(const rotor::ForwardFlightResult& r) {
   return z;
 }
 
-Eigen::MatrixXd VibrationWeights() { return ControlWeights(ControlQuantity::kVibration); }
+Eigen::MatrixXd VibrationWeights() { return ControlWeights(ControlQuantity::kVibration, 12); }
 
-Eigen::MatrixXd ControlWeights(ControlQuantity q, const LoadWeights& load_weights) {
-  switch (q) {
-    case ControlQuantity::kVibration: {
-      Eigen::VectorXd d(12);
-      for (int i = 0; i < 12; ++i) d[i] = load_weights[i / 2];
-      return d.asDiagonal();
-    }
-    case ControlQuantity::kNoise:
-      return Eigen::MatrixXd::Identity(12, 12);
-    case ControlQuantity::kPower:
-      return Eigen::MatrixXd::Identity(1, 1);
+Eigen::MatrixXd ControlWeights(ControlQuantity q, int size, const LoadWeights& load_weights) {
+  if (q == ControlQuantity::kVibration) {
+    if (size != 12)
+      throw InputError(fmt::format("the vibration vector has 12 entries, not {}", size));
+    Eigen::VectorXd d(12);
+    for (int i = 0; i < 12; ++i) d[i] = load_weights[i / 2];
+    return d.asDiagonal();
   }
-  return {};
+  return Eigen::MatrixXd::Identity(size, size);
 }
 
 Eigen::MatrixXd NormalizedControlWeights(const std::vector<ControlQuantity>& control,
-                                         const Eigen::VectorXd& z0, double w_alpha,
-                                         const LoadWeights& load_weights) {
+                                         const std::vector<int>& sizes, const Eigen::VectorXd& z0,
+                                         double w_alpha, const LoadWeights& load_weights) {
   std::vector<Eigen::MatrixXd> blocks;
   Eigen::Index at = 0, size = 0;
-  for (ControlQuantity q : control) size += ControlVectorSize(q);
-  if (control.empty() || z0.size() != size) {
+  for (int n : sizes) size += n;
+  if (control.empty() || sizes.size() != control.size() || z0.size() != size) {
     throw InputError(
         fmt::format("control weights: z0 has {} entries for a vector of {}", z0.size(), size));
   }
-  for (ControlQuantity q : control) {
-    const int n = ControlVectorSize(q);
-    const Eigen::MatrixXd w = ControlWeights(q, load_weights);
+  for (std::size_t i = 0; i < control.size(); ++i) {
+    const ControlQuantity q = control[i];
+    const int n = sizes[i];
+    const Eigen::MatrixXd w = ControlWeights(q, n, load_weights);
     const Eigen::VectorXd z = z0.segment(at, n);
     const double j = z.dot(w * z);
     blocks.push_back(j > 0.0 ? Eigen::MatrixXd(w / j) : w);
@@ -109,9 +114,78 @@ RotorPlant::RotorPlant(rotor::BladeAeroelasticModel& model, RotorPlantSetup setu
       std::count(setup_.control.begin(), setup_.control.end(), ControlQuantity::kNoise) > 0;
   if (noise) {
     setup_.options.record_acoustic_sources = true;
-    setup_.noise.carpet.points_per_side = 2;  // the microphone is what is controlled,
-    setup_.noise.path = rotor::acoustics::AcousticPath::kCompact;  // by compact sources
+    setup_.noise.path = rotor::acoustics::AcousticPath::kCompact;  // controlled by compact sources
   }
+  if (!(setup_.carpet_margin_db >= 0.0 && setup_.carpet_margin_db <= 60.0)) {
+    throw InputError(
+        fmt::format("carpet_margin_db = {} must be in [0, 60] dB", setup_.carpet_margin_db));
+  }
+}
+
+std::vector<int> RotorPlant::VectorSizes() const {
+  std::vector<int> sizes;
+  for (ControlQuantity q : setup_.control) {
+    switch (q) {
+      case ControlQuantity::kVibration:
+        sizes.push_back(12);
+        break;
+      case ControlQuantity::kNoise:
+        sizes.push_back(setup_.noise_observers == NoiseObservers::kMicrophone
+                            ? 24
+                            : 2 *
+                                  (rotor::acoustics::kBviLastHarmonic -
+                                   rotor::acoustics::kBviFirstHarmonic + 1) *
+                                  static_cast<int>(carpet_indices_.size()));
+        break;
+      case ControlQuantity::kPower:
+        sizes.push_back(1);
+        break;
+    }
+  }
+  return sizes;
+}
+
+Eigen::MatrixXd RotorPlant::Weights(const Eigen::VectorXd& z0, double w_alpha,
+                                    const LoadWeights& load_weights) const {
+  return NormalizedControlWeights(setup_.control, VectorSizes(), z0, w_alpha, load_weights);
+}
+
+void RotorPlant::SelectCarpetPoints(const rotor::ForwardFlightResult& r) {
+  // The points J_N counts at the start and those within the margin below T_NL, which a flap
+  // input could lift above it; the loudest alone when none is that loud.
+  const rotor::acoustics::RotorNoiseInput in =
+      rotor::acoustics::ResponseNoiseInput(r, model_, setup_.num_blades, setup_.thickness_ratio);
+  const rotor::acoustics::RotorNoiseResult noise =
+      rotor::acoustics::ComputeRotorNoise(in, setup_.noise);
+  carpet_indices_.clear();
+  noise_observers_.clear();
+  const double floor_db = setup_.noise.threshold_db - setup_.carpet_margin_db;
+  for (std::size_t i = 0; i < noise.carpet_bvi_db.size(); ++i) {
+    if (noise.carpet_bvi_db[i] >= floor_db) carpet_indices_.push_back(static_cast<int>(i));
+  }
+  if (carpet_indices_.empty()) carpet_indices_.push_back(noise.loudest.index);
+  for (int i : carpet_indices_) noise_observers_.push_back(noise.carpet_points[i]);
+}
+
+Eigen::VectorXd RotorPlant::NoiseVector(const rotor::ForwardFlightResult& r) const {
+  namespace ac = rotor::acoustics;
+  const ac::RotorNoiseInput in =
+      ac::ResponseNoiseInput(r, model_, setup_.num_blades, setup_.thickness_ratio);
+  const bool mic = setup_.noise_observers == NoiseObservers::kMicrophone;
+  const std::vector<Eigen::Vector3d> observers =
+      mic ? std::vector<Eigen::Vector3d>{in.radius * setup_.noise.microphone_radii}
+          : noise_observers_;
+  const int first = mic ? 6 : ac::kBviFirstHarmonic, last = mic ? 17 : ac::kBviLastHarmonic;
+  const auto harmonics = ac::ObserverHarmonics(in, setup_.noise, observers, last);
+  Eigen::VectorXd z(2 * (last - first + 1) * static_cast<Eigen::Index>(observers.size()));
+  Eigen::Index at = 0;
+  for (const auto& h : harmonics) {
+    for (int m = first; m <= last; ++m) {
+      z[at++] = h[m].cos;
+      z[at++] = h[m].sin;
+    }
+  }
+  return z;
 }
 
 void RotorPlant::SetInput(const Eigen::VectorXd& u) {
@@ -123,28 +197,24 @@ void RotorPlant::SetInput(const Eigen::VectorXd& u) {
 }
 
 Eigen::VectorXd RotorPlant::Measure(const rotor::ForwardFlightResult& r) const {
+  const std::vector<int> sizes = VectorSizes();
   Eigen::Index size = 0;
-  for (ControlQuantity q : setup_.control) size += ControlVectorSize(q);
+  for (int n : sizes) size += n;
   Eigen::VectorXd z(size);
   Eigen::Index at = 0;
-  for (ControlQuantity q : setup_.control) {
-    switch (q) {
+  for (std::size_t i = 0; i < setup_.control.size(); ++i) {
+    switch (setup_.control[i]) {
       case ControlQuantity::kVibration:
         z.segment(at, 12) = VibrationVector(r);
         break;
-      case ControlQuantity::kNoise: {
-        const rotor::acoustics::RotorNoiseInput in = rotor::acoustics::ResponseNoiseInput(
-            r, model_, setup_.num_blades, setup_.thickness_ratio);
-        const rotor::acoustics::RotorNoiseResult noise =
-            rotor::acoustics::ComputeRotorNoise(in, setup_.noise);
-        for (int h = 0; h < 12; ++h) z[at + h] = noise.nh[h];
+      case ControlQuantity::kNoise:
+        z.segment(at, sizes[i]) = NoiseVector(r);
         break;
-      }
       case ControlQuantity::kPower:
         z[at] = power_reference_w_ != 0.0 ? r.power_w / power_reference_w_ : r.power_w;
         break;
     }
-    at += ControlVectorSize(q);
+    at += sizes[i];
   }
   return z;
 }
@@ -154,6 +224,9 @@ Eigen::VectorXd RotorPlant::Seed(const Eigen::VectorXd& u, rotor::ForwardFlightR
     throw InputError("the HHC plant's seed response is not converged");
   }
   power_reference_w_ = response.power_w;
+  const bool noise =
+      std::count(setup_.control.begin(), setup_.control.end(), ControlQuantity::kNoise) > 0;
+  if (noise && setup_.noise_observers == NoiseObservers::kCarpet) SelectCarpetPoints(response);
   seed_u_ = u;
   seed_ = std::move(response);
   seed_z_ = Measure(seed_);

@@ -12,7 +12,7 @@ from .errors import NotADatabaseError, SchemaVersionError, StudyNotFoundError
 
 # The schema versions this reader was written against (migrations/0001 … 0008). It reads the
 # latest only, as the rotorstudy binary does: an older file needs `rotorstudy db upgrade`.
-SCHEMA_VERSION = 9
+SCHEMA_VERSION = 10
 KNOWN_SCHEMA_VERSIONS = tuple(range(1, SCHEMA_VERSION + 1))
 
 # Environment variable that hides pandas (any value but "", "0"): every method returns lists.
@@ -92,6 +92,7 @@ _HHC_UPDATE_KINDS = {
     "c_wu": "float", "peak_deg": "float", "j_v": "float", "j_p": "float", "wake_updates": "int?",
     "wake_residual": "float", "trim_residual": "float", "periodicity_residual": "float",
     "revolutions": "int?", "u_deg": "json", "z": "json", "z_predicted": "json",
+    "accepted": "bool", "step_factor": "float",
 }
 
 _SAMPLE_KINDS = {

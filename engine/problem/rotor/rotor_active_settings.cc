@@ -25,6 +25,10 @@ bool RotorActiveSettings::Controls(control::ControlQuantity q) const {
   return std::find(c.begin(), c.end(), q) != c.end();
 }
 
+control::NoiseObservers RotorActiveSettings::NoiseObservers() const {
+  return control::ParseNoiseObservers(noise_observers);
+}
+
 int RotorActiveSettings::Updates() const {
   if (updates > 0) return updates;
   return Controls(control::ControlQuantity::kPower) ? 15 : 8;
@@ -37,6 +41,7 @@ control::HhcSettings RotorActiveSettings::Controller() const {
   s.flap_limit_deg = flap_limit_deg;
   s.limit_band = limit_band;
   s.identification_step_deg = identification_step_deg;
+  s.safeguard = safeguard;
   return s;
 }
 
@@ -61,6 +66,10 @@ bool RotorActiveSettings::IsValid(std::string* why) const {
   } else if (!(identification_step_deg > 0.0 && identification_step_deg <= 5.0)) {
     m = fmt::format("active.identification_step_deg = {} must be in (0, 5] deg",
                     identification_step_deg);
+  } else if (noise_observers != "microphone" && noise_observers != "carpet") {
+    m = fmt::format("active.noise_observers = '{}' must be microphone or carpet", noise_observers);
+  } else if (!(carpet_margin_db >= 0.0 && carpet_margin_db <= 60.0)) {
+    m = fmt::format("active.carpet_margin_db = {} must be in [0, 60] dB", carpet_margin_db);
   } else {
     for (double w : vibration_weights) {
       if (!(w >= 0.0 && std::isfinite(w))) {
@@ -77,12 +86,15 @@ std::string RotorActiveSettings::Canonical() const {
   std::string conds, weights;
   for (const std::string& c : conditions) conds += c + ";";
   for (double w : vibration_weights) weights += FormatExact(w) + ";";
+  // The controller's own generation (2: safeguarded updates, noise vectors as cos/sin parts, the
+  // power's curvature modelled), so that results of an earlier
+  // controller are never taken for this one's.
   return fmt::format(
-      " active=(control={} w_alpha={} updates={} relaxation={} limit={} band={} step={} qvr={} "
-      "conditions={})",
+      " active=(controller=2 control={} w_alpha={} updates={} relaxation={} limit={} band={} "
+      "step={} safeguard={} noise_observers={} carpet_margin={} qvr={} conditions={})",
       control, FormatExact(w_alpha), Updates(), FormatExact(relaxation),
       FormatExact(flap_limit_deg), FormatExact(limit_band), FormatExact(identification_step_deg),
-      weights, conds);
+      safeguard ? 1 : 0, noise_observers, FormatExact(carpet_margin_db), weights, conds);
 }
 
 }  // namespace rotorstudy::problem

@@ -25,6 +25,12 @@ struct RotorActiveSettings {
   double flap_limit_deg = 4.0;  // δ_max (Eq. 7.72), c_wu tuned to ±limit_band of it
   double limit_band = 0.05;
   double identification_step_deg = 0.5;  // finite-difference step of each input
+  // Reject an update that raises the measured J (hhc_controller.h HhcSettings::safeguard).
+  bool safeguard = true;
+  // Where the noise vector listens: "microphone" (NH06–NH17 at the skid, Eq. 7.67) or "carpet"
+  // (the BVI band at the carpet points within carpet_margin_db of T_NL; rotor_plant.h).
+  std::string noise_observers = "microphone";
+  double carpet_margin_db = 3.0;
   // Q_VR on F4X, F4Y, F4Z, M4X, M4Y, M4Z (seed Eq. 10.1).
   control::LoadWeights vibration_weights = control::kSeedLoadWeights;
   // Conditions whose evaluations run the controller; empty: every condition.
@@ -34,6 +40,7 @@ struct RotorActiveSettings {
   int Updates() const;                                    // the resolved update count
   std::vector<control::ControlQuantity> Control() const;  // throws InputError
   bool Controls(control::ControlQuantity q) const;        // q is one of Control()
+  control::NoiseObservers NoiseObservers() const;         // throws InputError
   control::HhcSettings Controller() const;
   bool IsValid(std::string* why) const;
   std::string Canonical() const;  // every setting, for the evaluator identity ("" when off)

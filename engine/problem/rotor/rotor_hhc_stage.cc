@@ -38,13 +38,16 @@ nlohmann::json LoadMagnitudes(const rotor::ForwardFlightResult& r) {
 }
 
 // The hhc_update rows and the detail of a run (complete or ended by a failed plant call).
-void RecordRun(const control::HhcResult& r, const control::RotorPlant& plant, int num_inputs,
-               const std::string& control_name, RotorEvaluationState& state) {
-  // Plant calls in order: the seeded start, the identification (n_u), then the updates.
+void RecordRun(const control::HhcResult& r, const control::RotorPlant& plant,
+               int identification_calls, const std::string& control_name,
+               RotorEvaluationState& state) {
+  // Plant calls in order: the seeded start, the identification (n_u, or 2 n_u with central
+  // differences), then the updates.
   const std::vector<control::RotorPlantCall>& calls = plant.calls();
   nlohmann::json updates = nlohmann::json::array();
   for (const control::HhcUpdate& h : r.history) {
-    const std::size_t at = h.update == 0 ? 0 : static_cast<std::size_t>(num_inputs + h.update);
+    const std::size_t at =
+        h.update == 0 ? 0 : static_cast<std::size_t>(identification_calls + h.update);
     const control::RotorPlantCall c = at < calls.size() ? calls[at] : control::RotorPlantCall{};
     ResultRow row;
     row.table = "hhc_update";
@@ -58,7 +61,9 @@ void RecordRun(const control::HhcResult& r, const control::RotorPlant& plant, in
                    {"wake_residual", c.wake_residual},
                    {"trim_residual", c.trim_residual},
                    {"periodicity_residual", c.periodicity_residual},
-                   {"revolutions", c.revolutions}};
+                   {"revolutions", c.revolutions},
+                   {"accepted", h.accepted ? 1.0 : 0.0},
+                   {"step_factor", h.step_factor}};
     row.texts = {{"u_deg", Numbers(h.u)}, {"z", Numbers(h.z)}};
     if (h.predicted.size() > 0) row.texts.emplace_back("z_predicted", Numbers(h.predicted));
     state.rows.push_back(row);
@@ -74,7 +79,8 @@ void RecordRun(const control::HhcResult& r, const control::RotorPlant& plant, in
     updates.push_back(u);
   }
   for (const auto& [kind, t] :
-       {std::pair{"identified", &r.initial_transfer}, std::pair{"final", &r.transfer}}) {
+       {std::pair{"identified", &r.initial_transfer}, std::pair{"final", &r.transfer},
+        std::pair{"curvature", &r.curvature}}) {
     if (t->size() == 0) continue;
     ResultRow row;
     row.table = "hhc_transfer";
@@ -84,21 +90,27 @@ void RecordRun(const control::HhcResult& r, const control::RotorPlant& plant, in
     state.rows.push_back(row);
   }
   int identification_revolutions = 0;
-  for (std::size_t i = 1; i < calls.size() && i <= static_cast<std::size_t>(num_inputs); ++i) {
+  for (std::size_t i = 1; i < calls.size() && i <= static_cast<std::size_t>(identification_calls);
+       ++i) {
     identification_revolutions += calls[i].revolutions;
   }
   const RotorActiveSettings& a = state.options->active;
-  state.detail["hhc"] = {{"control", control_name},
-                         {"w_alpha", a.w_alpha},
-                         {"relaxation", a.relaxation},
-                         {"flap_limit_deg", a.flap_limit_deg},
-                         {"identification_step_deg", a.identification_step_deg},
-                         {"identification", "finite differences in the frozen wake"},
-                         {"identification_revolutions", identification_revolutions},
-                         {"plant_solves", plant.solves()},
-                         {"ok", r.ok},
-                         {"reason", r.reason},
-                         {"updates", updates}};
+  state.detail["hhc"] = {
+      {"control", control_name},
+      {"w_alpha", a.w_alpha},
+      {"relaxation", a.relaxation},
+      {"flap_limit_deg", a.flap_limit_deg},
+      {"identification_step_deg", a.identification_step_deg},
+      {"identification", r.curvature.rows() > 0
+                             ? "central differences in the frozen wake (power's curvature)"
+                             : "finite differences in the frozen wake"},
+      {"identification_revolutions", identification_revolutions},
+      {"plant_solves", plant.solves()},
+      {"safeguard", a.safeguard},
+      {"final_update", r.history.empty() ? 0 : r.history[r.final_index].update},
+      {"ok", r.ok},
+      {"reason", r.reason},
+      {"updates", updates}};
   if (!r.ok && !calls.empty() && !calls.back().ok) {
     // The input whose re-solve ended the run, for the user to try it (eval --flap) and see why.
     const Eigen::VectorXd& u = calls.back().u_deg;
@@ -122,32 +134,62 @@ StageResult HhcStage(const RotorDesignContext&, RotorEvaluationState& state) {
   setup.control = active.Control();
   setup.noise = state.options->noise.options;
   setup.thickness_ratio = state.options->noise.thickness_ratio;
+  setup.noise_observers = active.NoiseObservers();
+  setup.carpet_margin_db = active.carpet_margin_db;
   setup.cancel = state.cancel;
   control::RotorPlant plant(*state.model, setup);
   const Eigen::VectorXd u0 = state.options->flaps.input_deg;
   const int num_inputs = static_cast<int>(u0.size());
-  const double j_v0 = state.forward_flight.j_v, j_p0 = state.forward_flight.power_w;
-  const nlohmann::json loads0 = LoadMagnitudes(state.forward_flight);
   Eigen::VectorXd z0;
   try {
     z0 = plant.Seed(u0, std::move(state.forward_flight));
   } catch (const InputError& e) {
     return state.FailedWithDetail(fmt::format("hhc: {}", e.what()));
   }
-  const Eigen::MatrixXd q = control::NormalizedControlWeights(setup.control, z0, active.w_alpha,
-                                                              active.vibration_weights);
+  const Eigen::MatrixXd q = plant.Weights(z0, active.w_alpha, active.vibration_weights);
   const control::Plant identify = plant.AsIdentificationPlant();
+  // The response of the final input: the last accepted update's (a rejected one is not adopted).
+  // The uncontrolled values are those of the plant's start.
+  rotor::ForwardFlightResult kept;
+  double j_v0 = 0.0, j_p0 = 0.0;
+  nlohmann::json loads0;
+  const control::UpdateObserver keep = [&](const control::HhcUpdate& h) {
+    if (h.update == 0) {
+      j_v0 = plant.last().j_v;
+      j_p0 = plant.last().power_w;
+      loads0 = LoadMagnitudes(plant.last());
+    }
+    if (h.accepted) kept = plant.last();
+  };
+  control::HhcSettings settings = active.Controller();
+  if (active.Controls(control::ControlQuantity::kPower)) {
+    // The power ratio's curvature is modelled (central differences in the identification).
+    const std::vector<control::ControlQuantity> c = active.Control();
+    const std::vector<int> sizes = plant.VectorSizes();
+    int at = 0;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      if (c[i] == control::ControlQuantity::kPower) settings.curvature_outputs.push_back(at);
+      at += sizes[i];
+    }
+  }
   const control::HhcResult r =
-      control::RunHhc(plant.AsPlant(), u0, q, active.Controller(), std::nullopt, &identify);
-  RecordRun(r, plant, num_inputs, active.control, state);
+      control::RunHhc(plant.AsPlant(), u0, q, settings, std::nullopt, &identify, keep);
+  const int identification_calls = settings.curvature_outputs.empty() ? num_inputs : 2 * num_inputs;
+  RecordRun(r, plant, identification_calls, active.control, state);
   state.detail["hhc"]["hub_loads_uncontrolled"] = loads0;
+  if (active.Controls(control::ControlQuantity::kNoise)) {
+    state.detail["hhc"]["noise_observers"] = control::ToString(setup.noise_observers);
+    state.detail["hhc"]["carpet_points"] = plant.carpet_points();
+  }
   if (!r.ok) {
     if (state.Cancelled()) return EvaluationResult::Failed("cancelled");
     return state.FailedWithDetail(fmt::format("hhc: {}", r.reason));
   }
-  // The passive evaluation of the converged input: the last update's solution (the model's
-  // flap input is the last update's u).
-  state.forward_flight = plant.last();
+  // The passive evaluation of the converged input: the final (last accepted) update's solution
+  // and flap input.
+  const control::HhcUpdate& final = r.history[r.final_index];
+  plant.ApplyInput(final.u);
+  state.forward_flight = std::move(kept);
   state.detail["hhc"]["hub_loads_controlled"] = LoadMagnitudes(state.forward_flight);
   state.detail["hhc"]["forward_flight"] = {{"message", state.forward_flight.message},
                                            {"revolutions", state.forward_flight.revolutions},
@@ -156,9 +198,10 @@ StageResult HhcStage(const RotorDesignContext&, RotorEvaluationState& state) {
   const control::HhcUpdate& first = r.history.front();
   const control::HhcUpdate& last = r.history.back();
   state.hhc_outputs = {{"hhc_updates", static_cast<double>(last.update)},
+                       {"hhc_final_update", static_cast<double>(final.update)},
                        {"hhc_cost_initial", first.cost},
-                       {"hhc_cost_final", last.cost},
-                       {"hhc_c_wu", last.c_wu},
+                       {"hhc_cost_final", final.cost},
+                       {"hhc_c_wu", final.c_wu},
                        {"hhc_plant_solves", static_cast<double>(plant.solves())},
                        {"j_v_uncontrolled", j_v0},
                        {"j_p_uncontrolled", j_p0}};
@@ -170,8 +213,11 @@ void AppendHhcOutputSpecs(std::vector<OutputSpec>* specs) {
   specs->push_back({"hhc_cost_initial", "-",
                     "HHC cost J = z^T Q z + c_wu u^T u (Eq. 7.65) of the uncontrolled response, "
                     "each control vector's Q normalized to J = 1 there"});
-  specs->push_back({"hhc_cost_final", "-", "the same J after the last update"});
-  specs->push_back({"hhc_c_wu", "-", "input weight c_wu of the last update (Eq. 7.72)"});
+  specs->push_back({"hhc_final_update", "-",
+                    "the update whose input is final: the last one the safeguard accepted (0: "
+                    "none, the prescribed input)"});
+  specs->push_back({"hhc_cost_final", "-", "the same J at the final input"});
+  specs->push_back({"hhc_c_wu", "-", "input weight c_wu of the final update (Eq. 7.72)"});
   specs->push_back(
       {"hhc_plant_solves", "-", "periodic re-solves of the HHC run (identification and updates)"});
   specs->push_back({"j_v_uncontrolled", "-", "j_v with the flaps at their prescribed input"});

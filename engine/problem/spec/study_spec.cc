@@ -698,7 +698,8 @@ StudySpec ParseStudySpec(std::string_view text, const std::string& source,
     }
     reader.CheckKeys(*active, "active.",
                      {"control", "w_alpha", "updates", "relaxation", "flap_limit_deg", "limit_band",
-                      "identification_step_deg", "vibration_weights", "conditions"});
+                      "identification_step_deg", "vibration_weights", "conditions", "safeguard",
+                      "noise_observers", "carpet_margin_db"});
     RotorActiveSettings& a = spec.active;
     const std::string p = "active.";
     a.enabled = true;
@@ -710,6 +711,12 @@ StudySpec ParseStudySpec(std::string_view text, const std::string& source,
     a.limit_band = reader.Number(*active, p, "limit_band", false, a.limit_band);
     a.identification_step_deg =
         reader.Number(*active, p, "identification_step_deg", false, a.identification_step_deg);
+    if (const toml::node* node = active->get("safeguard")) {
+      if (!node->is_boolean()) reader.Fail(node, "active.safeguard", "must be true or false");
+      a.safeguard = node->value<bool>().value();
+    }
+    a.noise_observers = reader.String(*active, p, "noise_observers", false, a.noise_observers);
+    a.carpet_margin_db = reader.Number(*active, p, "carpet_margin_db", false, a.carpet_margin_db);
     if (active->get("conditions") != nullptr)
       a.conditions = reader.Strings(*active, p, "conditions");
     if (const toml::node* w = active->get("vibration_weights")) {

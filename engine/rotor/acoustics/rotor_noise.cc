@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/core/errors.h"
@@ -36,7 +37,9 @@ bool RotorNoiseOptions::IsValid(std::string* message) const {
   return m.empty();
 }
 
-RotorNoiseResult ComputeRotorNoise(const RotorNoiseInput& in, const RotorNoiseOptions& options) {
+namespace {
+
+void CheckOptions(const RotorNoiseInput& in, const RotorNoiseOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw InputError(why);
   if (2 * kBviLastHarmonic * in.num_blades >= options.samples_per_revolution ||
@@ -46,29 +49,49 @@ RotorNoiseResult ComputeRotorNoise(const RotorNoiseInput& in, const RotorNoiseOp
         "(twice the 40th BPF harmonic)",
         options.samples_per_revolution, in.num_blades, 2 * kBviLastHarmonic * in.num_blades));
   }
+}
+
+std::vector<ObserverRecord> Records(const RotorNoiseInput& in, const RotorNoiseOptions& options,
+                                    const std::vector<Eigen::Vector3d>& observers) {
+  ObserverOptions o;
+  o.num_blades = in.num_blades;
+  o.samples_per_revolution = options.samples_per_revolution;
+  o.hub_velocity = in.hub_velocity;
+  o.medium = in.medium;
+  if (options.path == AcousticPath::kPanel) {
+    return ComputeObserverPressures(
+        PanelHistoryFromSections(in.rotor_speed, in.num_azimuths, in.num_strips, in.sections,
+                                 options.chordwise_panels),
+        observers, o);
+  }
+  return ComputeObserverPressures(
+      CompactHistoryFromSections(in.rotor_speed, in.num_azimuths, in.num_strips, in.sections),
+      observers, o);
+}
+
+}  // namespace
+
+std::vector<std::vector<BpfHarmonic>> ObserverHarmonics(
+    const RotorNoiseInput& in, const RotorNoiseOptions& options,
+    const std::vector<Eigen::Vector3d>& observers, int max_harmonic) {
+  CheckOptions(in, options);
+  std::vector<std::vector<BpfHarmonic>> out;
+  out.reserve(observers.size());
+  for (const ObserverRecord& record : Records(in, options, observers)) {
+    out.push_back(BpfHarmonics(record.Total(), in.num_blades, max_harmonic));
+  }
+  return out;
+}
+
+RotorNoiseResult ComputeRotorNoise(const RotorNoiseInput& in, const RotorNoiseOptions& options) {
+  CheckOptions(in, options);
   RotorNoiseResult r;
   r.options = options;
   r.carpet_points = CarpetObservers(in.radius, options.carpet);
   r.microphone = in.radius * options.microphone_radii;
   std::vector<Eigen::Vector3d> observers = r.carpet_points;
   observers.push_back(r.microphone);
-
-  ObserverOptions o;
-  o.num_blades = in.num_blades;
-  o.samples_per_revolution = options.samples_per_revolution;
-  o.hub_velocity = in.hub_velocity;
-  o.medium = in.medium;
-  std::vector<ObserverRecord> records;
-  if (options.path == AcousticPath::kPanel) {
-    records = ComputeObserverPressures(
-        PanelHistoryFromSections(in.rotor_speed, in.num_azimuths, in.num_strips, in.sections,
-                                 options.chordwise_panels),
-        observers, o);
-  } else {
-    records = ComputeObserverPressures(
-        CompactHistoryFromSections(in.rotor_speed, in.num_azimuths, in.num_strips, in.sections),
-        observers, o);
-  }
+  std::vector<ObserverRecord> records = Records(in, options, observers);
   const std::size_t nc = r.carpet_points.size();
   r.carpet_bvi_rms_pa.reserve(nc);
   r.carpet_bvi_db.reserve(nc);
@@ -88,6 +111,8 @@ RotorNoiseResult ComputeRotorNoise(const RotorNoiseInput& in, const RotorNoiseOp
   r.microphone_record = std::move(records.back());
   const std::vector<double> mic = r.microphone_record.Total();
   r.nh = NoiseControlHarmonics(mic, in.num_blades);
+  const std::vector<BpfHarmonic> mic_harmonics = BpfHarmonics(mic, in.num_blades, 17);
+  std::copy(mic_harmonics.begin() + 6, mic_harmonics.begin() + 18, r.nh_components.begin());
   r.microphone_bvi_db = BviBandOf(mic, in.num_blades).level_db;
   return r;
 }

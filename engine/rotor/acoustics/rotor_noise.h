@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/rotor/acoustics/bpf_harmonics.h"
 #include "engine/rotor/acoustics/carpet.h"
 #include "engine/rotor/acoustics/section_sources.h"
 #include "engine/rotor/acoustics/source_state.h"
@@ -59,6 +60,7 @@ struct RotorNoiseResult {
   double loudest_x_m = 0.0, loudest_y_m = 0.0;
   Eigen::Vector3d microphone = Eigen::Vector3d::Zero();  // hub frame [m]
   std::array<double, 12> nh{};                           // NH06 … NH17 amplitudes [Pa]
+  std::array<BpfHarmonic, 12> nh_components{};           // their cos and sin parts [Pa]
   double microphone_bvi_db = 0.0;                        // its BVI band [dB]
   ObserverRecord microphone_record;                      // one revolution at the microphone
 };
@@ -66,5 +68,13 @@ struct RotorNoiseResult {
 // Throws InputError for invalid options or input, or when a source is not subsonic toward an
 // observer (observer_march.h).
 RotorNoiseResult ComputeRotorNoise(const RotorNoiseInput& input, const RotorNoiseOptions& options);
+
+// BPF harmonics 0 … max_harmonic (bpf_harmonics.h) of the total pressure at each observer (hub
+// frame [m], flying with the hub) by the path of `options`; the carpet and the microphone of the
+// options are not computed. The HHC plant's noise vectors use it (engine/control/rotor_plant.h).
+// Throws as ComputeRotorNoise.
+std::vector<std::vector<BpfHarmonic>> ObserverHarmonics(
+    const RotorNoiseInput& input, const RotorNoiseOptions& options,
+    const std::vector<Eigen::Vector3d>& observers, int max_harmonic);
 
 }  // namespace rotorstudy::rotor::acoustics

@@ -101,6 +101,7 @@ TEST(HhcController, RelaxedIterationContractsAtTheSpectralRadiusOfItsMatrix) {
   settings.tune_weight = false;
   settings.weight = 0.0;
   settings.broyden = false;
+  settings.safeguard = false;  // the seed's plain relaxation, whose matrix this is
   const Eigen::MatrixXd k_hat =
       (t_hat.transpose() * p.q * t_hat).ldlt().solve(t_hat.transpose() * p.q);
   const Eigen::MatrixXd m =
@@ -162,6 +163,92 @@ TEST(HhcController, CombinedWeightsAreBlockDiagonalInWAlpha) {
   EXPECT_DOUBLE_EQ(q(3, 3), 2.5);
   EXPECT_DOUBLE_EQ(q(12, 12), 75.0);
   EXPECT_EQ(q.topRightCorner(12, 12).cwiseAbs().sum(), 0.0);
+}
+
+// A power-like plant: one output z(u) = 1 + gᵀu + ½ h uᵀu (the power ratio J_P/J_P,0 near its
+// optimum, quadratic in the input), whose least z, 1 − |g|²/(2h) at u* = −g/h, lies inside the
+// 4° limit. The linear model z ≈ z_k + T (u − u_k) sees no optimum and drives the tuned input to
+// the limit, where z is larger again.
+struct PowerLikePlant {
+  Eigen::VectorXd g = RandomMatrix(kInputs, 1, 41).col(0) * 0.004;  // per deg
+  double h = 0.01;                                                  // per deg²
+  Plant plant() const {
+    return [g = g, h = h](const Eigen::VectorXd& u) {
+      Eigen::VectorXd z(1);
+      z[0] = 1.0 + g.dot(u) + 0.5 * h * u.squaredNorm();
+      return PlantResponse{true, z, ""};
+    };
+  }
+  double least() const { return 1.0 - g.squaredNorm() / (2.0 * h); }
+};
+
+TEST(HhcController, SafeguardRejectsUpdatesThatRaiseTheCostWhereTheModelOvershoots) {
+  const PowerLikePlant p;
+  const Eigen::MatrixXd q = Eigen::MatrixXd::Identity(1, 1);
+  const Eigen::VectorXd u0 = Eigen::VectorXd::Zero(kInputs);
+  ASSERT_LT(PeakDeflectionDeg(-p.g / p.h), 4.0) << "the optimum must lie inside the limit";
+  HhcSettings settings;
+  settings.updates = 15;
+  // Premise: the seed's plain relaxation raises the cost at some update (it overshoots).
+  settings.safeguard = false;
+  const HhcResult plain = RunHhc(p.plant(), u0, q, settings);
+  ASSERT_TRUE(plain.ok) << plain.reason;
+  bool rose = false;
+  for (std::size_t k = 1; k < plain.history.size(); ++k) {
+    const HhcUpdate& h = plain.history[k];
+    const HhcUpdate& before = plain.history[k - 1];
+    rose = rose || h.cost > ControlCost(q, h.c_wu, before.z, before.u);
+  }
+  ASSERT_TRUE(rose) << "choose a plant on which the linear model overshoots";
+
+  settings.safeguard = true;
+  const HhcResult run = RunHhc(p.plant(), u0, q, settings);
+  ASSERT_TRUE(run.ok) << run.reason;
+  ASSERT_EQ(run.history.size(), 16u);
+  std::size_t at = 0;  // the input the controller stands on
+  int rejected = 0;
+  for (std::size_t k = 1; k < run.history.size(); ++k) {
+    const HhcUpdate& h = run.history[k];
+    const HhcUpdate& from = run.history[at];
+    const double from_cost = ControlCost(q, h.c_wu, from.z, from.u);
+    EXPECT_EQ(h.accepted, h.cost <= from_cost) << k;
+    if (h.accepted) {
+      at = k;
+    } else {
+      ++rejected;
+      // A rejection halves the step factor of the next update.
+      if (k + 1 < run.history.size()) {
+        EXPECT_DOUBLE_EQ(run.history[k + 1].step_factor, 0.5 * h.step_factor) << k;
+      }
+    }
+  }
+  EXPECT_GT(rejected, 0);
+  EXPECT_EQ(run.final_index, at);
+  EXPECT_LT(run.history[run.final_index].z[0], 1.0);
+}
+
+// The same plant with its curvature identified (central differences) and modelled: T is then the
+// exact gradient, the identified curvature h, and the controller reaches the plant's optimum
+// u* = −g/h (inside the limit, so c_wu stays a regularization) — references in closed form.
+TEST(HhcController, ModelledCurvatureReachesTheOptimumOfAQuadraticPlant) {
+  const PowerLikePlant p;
+  const Eigen::MatrixXd q = Eigen::MatrixXd::Identity(1, 1);
+  HhcSettings settings;
+  settings.updates = 30;  // (1 − α_r)^30 ≈ 1e-9
+  settings.curvature_outputs = {0};
+  const HhcResult run = RunHhc(p.plant(), Eigen::VectorXd::Zero(kInputs), q, settings);
+  ASSERT_TRUE(run.ok) << run.reason;
+  EXPECT_EQ(run.plant_calls, 1 + 2 * kInputs + settings.updates);
+  EXPECT_LT((run.initial_transfer.row(0).transpose() - p.g).cwiseAbs().maxCoeff(), 1e-12);
+  ASSERT_EQ(run.curvature.rows(), 1);
+  EXPECT_LT((run.curvature.row(0).array() - p.h).abs().maxCoeff(), 1e-9);
+  const Eigen::VectorXd optimum = -p.g / p.h;
+  EXPECT_LT((run.history[run.final_index].u - optimum).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_NEAR(run.history[run.final_index].z[0], p.least(), 1e-12);
+  // The model with its curvature predicts this plant exactly.
+  for (std::size_t k = 1; k < run.history.size(); ++k) {
+    EXPECT_NEAR(run.history[k].predicted[0], run.history[k].z[0], 1e-12) << k;
+  }
 }
 
 TEST(HhcController, APlantThatFailsEndsTheRunAsDataWithTheReason) {

@@ -1,4 +1,5 @@
-// The rotor as the HHC plant (issue 17, items 2 and 5): vibration control of the Table 9.1
+// The rotor as the HHC plant (issue 17, items 2 and 5): vibration, noise and power control.
+// Vibration control of the Table 9.1
 // baseline with the dual servo flaps (16 inputs) at the BVI condition through RunHhc with T
 // identified by finite differences at 0.5° (in the frozen wake of the uncontrolled solution at
 // the standard level), Broyden updates, α_r = 0.5, c_wu tuned to the 4° limit, and every update
@@ -16,23 +17,27 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <optional>
 
+#include "engine/control/flap_input.h"
 #include "engine/problem/rotor/design_configurations.h"
 #include "engine/problem/rotor/rotor_fidelity.h"
+#include "engine/rotor/acoustics/response_noise_input.h"
 
 namespace rotorstudy::control {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kM0 = 5.57;
-constexpr double kReduction = 0.5;       // issue 17: at least 50 %
-constexpr double kPeakBand = 0.05;       // 4° + 5 %
-constexpr double kPredictionTol = 0.20;  // issue 17: predicted vs re-solved change
-constexpr double kLinearityTol = 0.05;   // issue 17: T at 0.5° and 1° within 5 %
-constexpr double kWakeTolerance = 0.01;  // ForwardFlightOptions::wake_circulation_tolerance
+constexpr double kReduction = 0.5;        // issue 17: at least 50 %
+constexpr double kPeakBand = 0.05;        // 4° + 5 %
+constexpr double kPredictionTol = 0.20;   // issue 17: predicted vs re-solved change
+constexpr double kLinearityTol = 0.05;    // issue 17: T at 0.5° and 1° within 5 %
+constexpr double kWakeTolerance = 0.01;   // ForwardFlightOptions::wake_circulation_tolerance
+constexpr double kNoiseReduction = 0.30;  // issue 17: J_N down by at least 30 %
 
 double Jv(const Eigen::VectorXd& z) {
   // Eq. 7.1 with K_S = K_M = 1 on the cos/sin components.
@@ -50,24 +55,53 @@ struct FlappedBaseline {
   std::optional<RotorPlant> plant;
   Eigen::VectorXd u0 = Eigen::VectorXd::Zero(16), z0;
 
-  explicit FlappedBaseline(const char* level) {
+  explicit FlappedBaseline(const char* level,
+                           std::vector<ControlQuantity> control = {ControlQuantity::kVibration},
+                           bool plain_flap = false,
+                           NoiseObservers observers = NoiseObservers::kMicrophone) {
     const problem::DesignConfiguration config(1, rotor::BaselineVariant::kTable9_1);
     auto sections = std::make_shared<const rotor::BladeSectionModel>(config.rotor().section_layout);
     const rotor::BladeAnalysis blade =
         rotor::AnalyzeBlade(config.Blade(config.Baseline(), sections));
     const problem::RotorFidelity fid = problem::ResolveRotorFidelity(Fidelity{level, {}});
     rotor::AeroelasticOptions o = fid.model;
-    o.flaps = rotor::DualServoFlaps(kM0);
+    o.flaps = plain_flap ? rotor::SinglePlainFlap(kM0) : rotor::DualServoFlaps(kM0);
     model.emplace(blade, config.rotor().chord_m, o);
+    u0 = Eigen::VectorXd::Zero(kInputsPerFlap * model->num_flaps());
     setup.num_blades = config.rotor().num_blades;
     setup.reference_mass_kg_m = kM0;
-    setup.flight = {0.15, 6.5 * kDeg};
+    // The BVI condition (µ = 0.15, 6.5° descent), or the plain flap's µ = 0.35 level flight.
+    setup.flight =
+        plain_flap ? rotor::FlightCondition{0.35, 0.0} : rotor::FlightCondition{0.15, 6.5 * kDeg};
     setup.options = fid.flight;
+    setup.control = std::move(control);
+    setup.noise_observers = observers;
+    if (std::count(setup.control.begin(), setup.control.end(), ControlQuantity::kNoise) > 0) {
+      setup.options.record_acoustic_sources = true;
+    }
     plant.emplace(*model, setup);
     rotor::ForwardFlightResult start = rotor::SolveForwardFlight(
         *model, setup.num_blades, kM0, setup.flight, setup.aircraft, setup.options);
     EXPECT_TRUE(start.converged()) << start.message;
+    if (setup.options.record_acoustic_sources) jn_start = Jn(start);
     z0 = plant->Seed(u0, std::move(start));
+  }
+  double jn_start = 0.0;  // J_N of the uncontrolled response [Pa]
+  // Runs the controller and keeps the response of its final input (as the evaluator's stage).
+  HhcResult RunKeeping(const HhcSettings& settings, rotor::ForwardFlightResult* final_response) {
+    const Plant identify = plant->AsIdentificationPlant();
+    const UpdateObserver keep = [&](const HhcUpdate& h) {
+      if (h.accepted) *final_response = plant->last();
+    };
+    HhcResult r = RunHhc(plant->AsPlant(), u0, plant->Weights(z0, 0.5), settings, std::nullopt,
+                         &identify, keep);
+    if (r.ok) plant->ApplyInput(r.history[r.final_index].u);
+    return r;
+  }
+  // J_N (Eq. 7.2) of a response, on the full 17 × 17 carpet by compact sources.
+  double Jn(const rotor::ForwardFlightResult& response) const {
+    const auto in = rotor::acoustics::ResponseNoiseInput(response, *model, setup.num_blades, 0.12);
+    return rotor::acoustics::ComputeRotorNoise(in, rotor::acoustics::RotorNoiseOptions{}).j_n;
   }
   HhcResult Run(const HhcSettings& settings) {
     const Plant identify = plant->AsIdentificationPlant();
@@ -109,7 +143,7 @@ TEST(RotorHhcPlant, VibrationControlOfTheDualServoFlapsHalvesJvAtFast) {
   ASSERT_EQ(r.plant_calls, 1 + 16 + settings.updates);
   EXPECT_EQ(rotor.plant->solves(), 16 + settings.updates);  // the start is the seed
   const HhcUpdate& first = r.history.front();
-  const HhcUpdate& last = r.history.back();
+  const HhcUpdate& last = r.history[r.final_index];
   EXPECT_LT(Jv(last.z), (1.0 - kReduction) * Jv(first.z)) << Jv(first.z) << " -> " << Jv(last.z);
   EXPECT_LE(last.peak_deg, 4.0 * (1.0 + kPeakBand));
   // The first update's predicted change of z against the re-solved one.
@@ -125,7 +159,7 @@ TEST(RotorHhcPlant, VibrationControlOfTheDualServoFlapsHalvesJvAtStandard) {
   const HhcResult r = rotor.Run(settings);
   ASSERT_TRUE(r.ok) << r.reason;
   const HhcUpdate& first = r.history.front();
-  const HhcUpdate& last = r.history.back();
+  const HhcUpdate& last = r.history[r.final_index];
   ::testing::Test::RecordProperty("jv0", std::to_string(Jv(first.z)));
   ::testing::Test::RecordProperty("jv", std::to_string(Jv(last.z)));
   EXPECT_LT(Jv(last.z), (1.0 - kReduction) * Jv(first.z)) << Jv(first.z) << " -> " << Jv(last.z);
@@ -142,6 +176,48 @@ TEST(RotorHhcPlant, VibrationControlOfTheDualServoFlapsHalvesJvAtStandard) {
     EXPECT_LE(c.trim_residual, 1e-4);
   }
   RecordPredictions(r);
+}
+
+// Noise control listening at the carpet's loud points (NoiseObservers::kCarpet) at the standard
+// level: issue 17 asks J_N (Eq. 7.2, 17 × 17 carpet, 110 dB) down by at least 30 % (seed: −91.2 %
+// under its microphone control, Tables 10.3–10.6); the seed's microphone vector does not lower
+// our carpet (docs/physics.md §6.2), so this is the option's target, not the seed's method.
+TEST(RotorHhcPlant, NoiseControlAtTheCarpetCutsJnByAThirdAtStandard) {
+  FlappedBaseline rotor("standard", {ControlQuantity::kNoise}, false, NoiseObservers::kCarpet);
+  EXPECT_GT(rotor.plant->carpet_points().size(), 5u);
+  HhcSettings settings;  // α_r = 0.5, 4° limit, safeguarded
+  settings.updates = 4;  // of the 8 of the evaluator, 5–8 were rejected (docs/physics.md §6.2)
+  rotor::ForwardFlightResult controlled;
+  const HhcResult r = rotor.RunKeeping(settings, &controlled);
+  ASSERT_TRUE(r.ok) << r.reason;
+  ASSERT_GT(r.final_index, 0u);
+  const HhcUpdate& final = r.history[r.final_index];
+  EXPECT_LE(final.peak_deg, 4.0 * (1.0 + kPeakBand));
+  const double jn = rotor.Jn(controlled);
+  ::testing::Test::RecordProperty("jn", std::to_string(jn));
+  EXPECT_LT(jn, (1.0 - kNoiseReduction) * rotor.jn_start) << rotor.jn_start << " -> " << jn;
+}
+
+// Power control of the plain flap at µ = 0.35 (seed Ch. XI: J_P −0.4 … −1.8 %) with the power's
+// curvature modelled (central differences) and safeguarded updates: the issue asks that it lower
+// j_p. Five of the evaluator's 15 updates (the measured run's update 5 is within 0.05 % of its
+// final power, docs/physics.md §6.2). The size of the reduction is within the scatter the wake's
+// 1 % tolerance leaves between warm- and cold-started re-solves (≈ 1.5 %), so only its sign and
+// the limit are asserted; a regression guard beyond that.
+TEST(RotorHhcPlant, PowerControlOfThePlainFlapLowersJpAtStandard) {
+  FlappedBaseline rotor("standard", {ControlQuantity::kPower}, true);
+  HhcSettings settings;
+  settings.updates = 5;
+  settings.curvature_outputs = {0};  // as the evaluator's HhcStage
+  rotor::ForwardFlightResult controlled;
+  const HhcResult r = rotor.RunKeeping(settings, &controlled);
+  ASSERT_TRUE(r.ok) << r.reason;
+  ASSERT_EQ(r.curvature.rows(), 1);
+  const double p0 = rotor.plant->calls().front().power_w, p = controlled.power_w;
+  ::testing::Test::RecordProperty("jp0", std::to_string(p0));
+  ::testing::Test::RecordProperty("jp", std::to_string(p));
+  EXPECT_LT(p, p0) << p0 << " -> " << p;
+  EXPECT_LE(r.history[r.final_index].peak_deg, 4.0 * (1.0 + kPeakBand));
 }
 
 TEST(RotorHhcPlant, TheIdentifiedTransferIsLinearInTheStepAtStandard) {
