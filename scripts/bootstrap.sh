@@ -7,7 +7,7 @@ packages=(
   build-essential cmake pkg-config git
   libeigen3-dev libsundials-dev libsqlite3-dev sqlite3 libnlopt-cxx-dev libfmt-dev libcli11-dev
   nlohmann-json3-dev libtomlplusplus-dev libpagmo-dev libgtest-dev libgmock-dev libbenchmark-dev
-  python3 python3-pandas
+  python3 python3-pandas python3-psycopg2
   chromium python3-websocket
   libpq-dev postgresql-15
   munge slurmctld slurmd slurm-client

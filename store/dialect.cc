@@ -138,6 +138,19 @@ std::vector<std::string> ViewNames(Connection& connection) {
   return names;
 }
 
+std::vector<std::pair<std::string, std::string>> ViewColumnTypes(Connection& connection,
+                                                                 const std::string& view) {
+  std::vector<std::pair<std::string, std::string>> columns;
+  if (!IsPostgres(connection)) return columns;
+  Statement s = connection.Prepare(
+      "SELECT a.attname, format_type(a.atttypid, a.atttypmod) FROM pg_attribute a "
+      "WHERE a.attrelid = to_regclass('main.' || quote_ident(?)) AND a.attnum > 0 "
+      "AND NOT a.attisdropped ORDER BY a.attnum");
+  s.Bind(1, view);
+  while (s.Step()) columns.emplace_back(s.Text(0), s.Text(1));
+  return columns;
+}
+
 std::vector<std::string> TableNames(Connection& connection) {
   std::vector<std::string> names;
   Statement s = connection.Prepare(

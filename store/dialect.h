@@ -31,6 +31,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "store/database.h"
@@ -55,6 +56,10 @@ std::string CompatibilityPrelude(Backend backend);
 std::vector<std::string> TableColumns(Connection& connection, const std::string& table);
 // The names of the views of schema main.
 std::vector<std::string> ViewNames(Connection& connection);
+// PostgreSQL: the (column, SQL type) pairs of a view of schema main, in order (none for a view
+// that does not exist); SQLite: none (its columns have no type a UNION must match).
+std::vector<std::pair<std::string, std::string>> ViewColumnTypes(Connection& connection,
+                                                                 const std::string& view);
 // The names of the tables of schema main, without the backend's own (sqlite_*) and the schema
 // version record (PostgreSQL's main.rotorstudy_schema_version).
 std::vector<std::string> TableNames(Connection& connection);

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <map>
 #include <vector>
 
 #include "engine/core/errors.h"
@@ -229,6 +230,23 @@ void CreateGlobalViews(Connection& connection, const std::vector<StudyColumns>& 
     }
   }
   auto union_sql = [&](const char* prefix, const std::vector<std::string>& leading) {
+    // PostgreSQL resolves a UNION's column types pairwise, so two leading arms with a bare NULL
+    // make the column text and a later arm's double precision cannot join it: there a padding
+    // NULL carries the type the column has in the first study's view that holds it.
+    std::map<std::string, std::string> types;  // folded column name -> SQL type
+    if (connection.backend() == Backend::kPostgres) {
+      for (const auto& study : studies) {
+        for (const auto& [name, type] :
+             ViewColumnTypes(connection, std::string(prefix) + StudySlug(study.name))) {
+          types.emplace(FoldCase(name), type);
+        }
+      }
+    }
+    auto padding = [&](const std::string& column) {
+      const auto type = types.find(FoldCase(column));
+      if (type == types.end()) return fmt::format(", NULL AS {}", QuoteIdentifier(column));
+      return fmt::format(", CAST(NULL AS {}) AS {}", type->second, QuoteIdentifier(column));
+    };
     std::vector<std::string> arms;
     for (const auto& study : studies) {
       std::set<std::string> have;
@@ -237,7 +255,7 @@ void CreateGlobalViews(Connection& connection, const std::vector<StudyColumns>& 
       for (const auto& lead : leading) arm += ", " + lead;
       for (const auto& column : all_columns) {
         arm += have.count(FoldCase(column)) ? fmt::format(", {}", QuoteIdentifier(column))
-                                            : fmt::format(", NULL AS {}", QuoteIdentifier(column));
+                                            : padding(column);
       }
       arm += fmt::format(" FROM {}", QuoteIdentifier(std::string(prefix) + StudySlug(study.name)));
       arms.push_back(arm);

@@ -1,6 +1,6 @@
 """Errors of the rotorstudy reader: one small hierarchy, as in the C++ store (rotorstudy::Error).
 
-Each message carries its context (the database path, the study, the versions involved).
+Each message carries its context (the database path or URL, the study, the versions involved).
 """
 
 
@@ -9,7 +9,13 @@ class Error(Exception):
 
 
 class DatabaseNotFoundError(Error, FileNotFoundError):
-    """The database file does not exist (the reader never creates one)."""
+    """The database file does not exist, or the PostgreSQL server has no database of that name
+    (the reader never creates one)."""
+
+
+class ConnectionFailedError(Error, ConnectionError):
+    """The PostgreSQL server cannot be reached or refuses the connection (the message is
+    libpq's, with the URL's password left out)."""
 
 
 class NotADatabaseError(Error):

@@ -10,7 +10,7 @@ from . import columns as _columns
 from .backend import open_backend
 from .errors import NotADatabaseError, SchemaVersionError, StudyNotFoundError
 
-# The schema versions this reader was written against (migrations/0001 … 0008). It reads the
+# The schema versions this reader was written against (migrations/0001 … 0009). It reads the
 # latest only, as the rotorstudy binary does: an older file needs `rotorstudy db upgrade`.
 SCHEMA_VERSION = 9
 KNOWN_SCHEMA_VERSIONS = tuple(range(1, SCHEMA_VERSION + 1))
@@ -305,27 +305,31 @@ class Reader:
 def open(path, pandas=None, timeout_s=30.0):  # noqa: A001 (rotorstudy.open is the API)
     """Opens the store at `path` read-only and checks its schema version.
 
+    path: an SQLite file's path, or a postgresql:// (postgres://) URL of a PostgreSQL store, as
+    the binary's --db takes it (docs/python.md).
     pandas: None (default) uses pandas when it is importable and ROTORSTUDY_NO_PANDAS is unset;
     False never does (lists of dicts); True requires it.
-    Raises DatabaseNotFoundError (a missing file; none is created), NotADatabaseError,
+    Raises DatabaseNotFoundError (a missing file or database; none is created),
+    ConnectionFailedError (a PostgreSQL server that cannot be reached), NotADatabaseError,
     SchemaVersionError (a newer schema than this reader knows, or an older one).
     """
     pandas_module = _load_pandas(pandas)
     backend = open_backend(path, timeout_s=timeout_s)
+    where = backend.location  # a URL without its password
     try:
         version = backend.schema_version()
         if version == 0:
             raise NotADatabaseError(
-                f"'{path}' is not a rotorstudy database (it records no schema version)")
+                f"'{where}' is not a rotorstudy database (it records no schema version)")
         if version > SCHEMA_VERSION:
             raise SchemaVersionError(
-                f"database '{path}' has schema version {version}, newer than this reader knows "
+                f"database '{where}' has schema version {version}, newer than this reader knows "
                 f"(versions {KNOWN_SCHEMA_VERSIONS[0]}-{SCHEMA_VERSION}); use the python/ "
                 "reader of the rotorstudy that wrote it")
         if version < SCHEMA_VERSION:
             raise SchemaVersionError(
-                f"database '{path}' has schema version {version}, older than this reader reads "
-                f"({SCHEMA_VERSION}); run `rotorstudy db upgrade --db {path}` first")
+                f"database '{where}' has schema version {version}, older than this reader reads "
+                f"({SCHEMA_VERSION}); run `rotorstudy db upgrade --db {where}` first")
     except BaseException:
         backend.close()
         raise

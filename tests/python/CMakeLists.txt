@@ -8,3 +8,12 @@ add_test(NAME python_reader
 set_tests_properties(python_reader PROPERTIES
   LABELS fast TIMEOUT 300
   ENVIRONMENT "ROTORSTUDY_BINARY=$<TARGET_FILE:rotorstudy>;ROTORSTUDY_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONPATH=${PROJECT_SOURCE_DIR}/python")
+# The reader on a real PostgreSQL cluster the test starts itself (postgres_cluster.py, as
+# tests/support/postgres_cluster.h does): studies made by the binary on PostgreSQL and their
+# `db copy` into SQLite read the same through every method, in both modes; fails, not skips,
+# when the cluster cannot start or psycopg2 is missing.
+add_test(NAME python_reader_postgres
+         COMMAND ${ROTORSTUDY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/reader_postgres_test.py -v)
+set_tests_properties(python_reader_postgres PROPERTIES
+  LABELS "cluster;fast" TIMEOUT 600
+  ENVIRONMENT "ROTORSTUDY_BINARY=$<TARGET_FILE:rotorstudy>;ROTORSTUDY_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONPATH=${PROJECT_SOURCE_DIR}/python;ROTORSTUDY_PG_BINDIR=${ROTORSTUDY_PG_BINDIR}")

@@ -594,10 +594,15 @@ class OpenTest(unittest.TestCase):
         with rotorstudy.open(DB, pandas=False) as db:
             self.assertEqual(db.schema_version, rotorstudy.SCHEMA_VERSION)
 
-    def test_a_postgresql_url_is_not_implemented_yet(self):
-        with self.assertRaises(NotImplementedError) as ctx:
-            rotorstudy.open("postgresql://localhost/rotorstudy")
-        self.assertIn("PostgreSQL", str(ctx.exception))
+    def test_a_postgresql_url_without_a_server_is_refused_without_its_password(self):
+        # Port 1 of the loopback: nothing listens, the connection is refused at once. The
+        # reader on a real server is tests/python/reader_postgres_test.py.
+        with self.assertRaises(rotorstudy.ConnectionFailedError) as ctx:
+            rotorstudy.open("postgresql://reader:secret@127.0.0.1:1/rotor", timeout_s=5)
+        self.assertIn("cannot connect to 'postgresql://reader:***@127.0.0.1:1/rotor'",
+                      str(ctx.exception))
+        self.assertNotIn("secret", str(ctx.exception))
+        self.assertIsInstance(ctx.exception, ConnectionError)
 
     def test_the_environment_variable_hides_pandas(self):
         old = os.environ.get(rotorstudy.NO_PANDAS_ENV)
