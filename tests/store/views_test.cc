@@ -90,6 +90,26 @@ TEST_P(ViewsTest, GlobalViewsUnionEveryStudyWithAStudyColumn) {
   EXPECT_EQ(raw.Int("SELECT count(*) FROM v_evaluations_b_other_name"), 1);
 }
 
+// PostgreSQL types a UNION's columns pairwise: two studies without `y` before the one with it
+// made the padding NULLs text, and creating the third study failed ("UNION types text and double
+// precision cannot be matched"); the padding carries the column's type now.
+TEST_P(ViewsTest, GlobalViewsPadAColumnTwoEarlierStudiesLack) {
+  const StudyRecord a = MakeStudy("a");
+  const StudyRecord b = MakeStudy("b");
+  StudyDefinition d = TwoVariableStudy("c");
+  d.space = DesignSpace({{"y", 0.0, 1.0, "-", ""}});
+  CreateStudy(db_, d);
+  const StudyRecord c = LoadStudy(db_, "c");
+  Evaluate(a, {{a.space.MakeVector({0.1, 0.1}), 5.0}});
+  Evaluate(c, {{c.space.MakeVector({0.7}), 4.0}});
+  RawDb raw(path_);
+  EXPECT_EQ(raw.Real("SELECT y FROM v_evaluations WHERE study = 'c'"), 0.7);
+  EXPECT_EQ(TypeOf(raw, "y", "v_evaluations WHERE study = 'a'"), "null");
+  EXPECT_EQ(TypeOf(raw, "y", "v_evaluations WHERE study = 'c'"), "real");
+  EXPECT_EQ(raw.Real("SELECT x1 FROM v_evaluations WHERE study = 'a'"), 0.1);
+  EXPECT_EQ(raw.Column("SELECT study FROM v_best ORDER BY study"), "a\nc\n");
+}
+
 TEST_P(ViewsTest, SlugCollisionIsRefused) {
   MakeStudy("a-b");
   EXPECT_THROW(MakeStudy("a.b"), InputError);
