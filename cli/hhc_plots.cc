@@ -40,6 +40,16 @@ std::vector<Component> ComponentsOf(const std::string& control) {
   return out;
 }
 
+// The units of the controlled components (engine/control/rotor_plant.h): the 4/rev loads and
+// j_p / j_p,0 are nondimensional, the microphone's harmonics in Pa.
+std::string ComponentUnits(const std::string& control) {
+  const bool noise = control.find("noise") != std::string::npos;
+  const bool other =
+      control.rfind("vibration", 0) == 0 || control.find("power") != std::string::npos;
+  if (noise && other) return "[-] (loads, power), [Pa] (nh)";
+  return noise ? "[Pa]" : "[-]";
+}
+
 }  // namespace
 
 std::vector<std::pair<std::string, std::string>> RenderHhcPlots(const nlohmann::json& detail,
@@ -62,7 +72,7 @@ std::vector<std::pair<std::string, std::string>> RenderHhcPlots(const nlohmann::
       LinePlot plot;
       plot.title = fmt::format("{}: HHC convergence ({})", title, control);
       plot.note = "J normalized to 1 per control vector at update 0; j_v and j_p relative to it";
-      plot.x_label = "controller update";
+      plot.x_label = "controller update [-]";
       plot.y_label = "relative value [-]";
       plot.log_y = true;
       plot.clip_id = "hhc-convergence-area";
@@ -91,8 +101,8 @@ std::vector<std::pair<std::string, std::string>> RenderHhcPlots(const nlohmann::
       plot.note = control.rfind("vibration", 0) == 0
                       ? "4/rev hub loads as magnitudes of their cos/sin pair (nondimensional)"
                       : "components of the controlled vector";
-      plot.x_label = "controller update";
-      plot.y_label = "|component|";
+      plot.x_label = "controller update [-]";
+      plot.y_label = "|component| " + ComponentUnits(control);
       plot.log_y = true;
       plot.clip_id = "hhc-components-area";
       for (const Component& c : ComponentsOf(control)) {
@@ -146,7 +156,7 @@ std::vector<std::pair<std::string, std::string>> RenderHhcPlots(const nlohmann::
       LinePlot plot;
       plot.title = fmt::format("{}: 4/rev hub loads before and after control", title);
       plot.note = "1 F4X, 2 F4Y, 3 F4Z, 4 M4X, 5 M4Y, 6 M4Z (nondimensional as the outputs)";
-      plot.x_label = "hub load";
+      plot.x_label = "hub load number [-]";
       plot.y_label = "4/rev magnitude [-]";
       plot.x_min = 0.5;
       plot.x_max = 6.5;

@@ -125,9 +125,10 @@ std::string RenderCarpetSvg(const std::vector<double>& x, const std::vector<doub
                      py(t) + 4, t);
   }
   s += fmt::format(
-      "<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"middle\">x/R (aft)</text>\n"
-      "<text transform=\"translate({:.1f},{:.1f}) rotate(-90)\" text-anchor=\"middle\">y/R "
-      "(starboard)</text>\n",
+      "<text class=\"x-label\" x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"middle\">x/R [-] "
+      "(aft)</text>\n"
+      "<text class=\"y-label\" transform=\"translate({:.1f},{:.1f}) rotate(-90)\" "
+      "text-anchor=\"middle\">y/R [-] (starboard)</text>\n",
       left + side / 2 + 60, top + side + 36, left - 40, top + side / 2);
   // Colour bar with the threshold marked.
   const double bx = left + side + 40, bw = 22;
@@ -151,7 +152,8 @@ std::string RenderCarpetSvg(const std::vector<double>& x, const std::vector<doub
         bx, ty, bx + bw, ty);
   }
   s += fmt::format(
-      "<text transform=\"translate({:.1f},{:.1f}) rotate(-90)\" text-anchor=\"middle\">BVISPL "
+      "<text class=\"bar-label\" transform=\"translate({:.1f},{:.1f}) rotate(-90)\" "
+      "text-anchor=\"middle\">BVISPL "
       "[dB re 20 uPa], white: {:g} dB</text>\n</g>\n</svg>\n",
       bx + bw + 50, top + side / 2, threshold_db);
   return s;

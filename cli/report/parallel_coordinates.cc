@@ -11,6 +11,11 @@
 namespace rotorstudy::cli {
 namespace {
 
+// Failed evaluations: red, short dashes; infeasible ones: grey, longer dashes.
+constexpr const char* kFailedColour = "#d62728";
+constexpr const char* kFailedDash = "2 2";
+constexpr const char* kInfeasibleDash = "4 3";
+
 struct Axis {
   std::string label;  // name [units]
   bool variable = false;
@@ -28,20 +33,42 @@ std::string RenderParallelCoordinatesSvg(const app::StudyReport& report) {
     axes.push_back({WithUnits(variables[j].name, variables[j].units), true, j});
   }
   int colour_output = -1;
-  for (const std::string& role : {"objective", "constraint"}) {
+  for (const char* role : {"objective", "constraint"}) {
     for (std::size_t k = 0; k < study.outputs.size(); ++k) {
       const store::OutputRecord& o = study.outputs[k];
       if (o.role != role) continue;
-      if (colour_output < 0 && role == std::string("objective"))
+      if (colour_output < 0 && std::string(role) == "objective")
         colour_output = static_cast<int>(k);
       axes.push_back({WithUnits(o.spec.name, o.spec.units), false, k});
     }
   }
+  // Done and failed evaluations are drawn (a failed one through the axes it has values on, its
+  // variables at least); cancelled, queued and running ones have no outcome and are only counted.
+  // Failed lines first, then infeasible, then feasible: the coloured lines stay on top.
   std::vector<const store::ReportEvaluationRow*> rows;
+  int failed = 0, infeasible = 0, feasible = 0, cancelled = 0, pending = 0;
   for (const auto& e : report.evaluations) {
-    if (e.status == store::EvalStatus::kDone) rows.push_back(&e);
+    if (e.status == store::EvalStatus::kFailed) ++failed;
+    if (e.status == store::EvalStatus::kCancelled) ++cancelled;
+    if (e.status == store::EvalStatus::kQueued || e.status == store::EvalStatus::kRunning)
+      ++pending;
+    if (e.status == store::EvalStatus::kDone)
+      ++(e.feasible.value_or(false) ? feasible : infeasible);
   }
-  if (rows.empty()) return "<p>No evaluation is done yet.</p>\n";
+  for (int pass = 0; pass < 3; ++pass) {
+    for (const auto& e : report.evaluations) {
+      const bool is_failed = e.status == store::EvalStatus::kFailed;
+      const bool is_done = e.status == store::EvalStatus::kDone;
+      const bool ok = is_done && e.feasible.value_or(false);
+      if ((pass == 0 && is_failed) || (pass == 1 && is_done && !ok) || (pass == 2 && ok))
+        rows.push_back(&e);
+    }
+  }
+  if (rows.empty()) {
+    return fmt::format(
+        "<p>No evaluation is done or failed yet ({} cancelled, {} queued or running).</p>\n",
+        cancelled, pending);
+  }
   auto value = [](const store::ReportEvaluationRow& e, const Axis& a) {
     return a.variable ? e.x[a.index] : e.values[a.index];
   };
@@ -52,7 +79,7 @@ std::string RenderParallelCoordinatesSvg(const app::StudyReport& report) {
       continue;
     }
     for (const auto* e : rows) {
-      const double v = value(*e, a);
+      const double v = a.index < e->values.size() ? value(*e, a) : NAN;
       if (std::isfinite(v)) a.lo = std::min(a.lo, v), a.hi = std::max(a.hi, v);
     }
     if (!std::isfinite(a.lo)) a.lo = 0.0, a.hi = 1.0;
@@ -68,8 +95,10 @@ std::string RenderParallelCoordinatesSvg(const app::StudyReport& report) {
     }
   }
   const double spacing = 84.0, left = 70.0, top = 130.0, plot_h = 300.0;
-  const double width = left + spacing * static_cast<double>(axes.size() - 1) + 190.0;
-  const double height = top + plot_h + 60.0;
+  // At least as wide as the two lines of counts and hints under the plot.
+  const double width =
+      std::max(left + spacing * static_cast<double>(axes.size() - 1) + 190.0, 660.0);
+  const double height = top + plot_h + 74.0;
   const double bottom = top + plot_h;
   std::string svg = fmt::format(
       "<svg xmlns=\"http://www.w3.org/2000/svg\" id=\"pc\" class=\"parallel-coordinates\" "
@@ -78,32 +107,45 @@ std::string RenderParallelCoordinatesSvg(const app::StudyReport& report) {
       "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n",
       width, height, top, bottom);
   svg += "<g class=\"pc-lines\">\n";
-  int feasible = 0;
   for (const auto* e : rows) {
     std::string points, t;
     for (std::size_t a = 0; a < axes.size(); ++a) {
-      const double v = value(*e, axes[a]);
+      const double v =
+          axes[a].variable || axes[a].index < e->values.size() ? value(*e, axes[a]) : NAN;
       const double u = std::isfinite(v) ? (v - axes[a].lo) / (axes[a].hi - axes[a].lo) : NAN;
       t += (a ? "," : "") + (std::isfinite(u) ? fmt::format("{:.4f}", u) : std::string("NaN"));
       if (!std::isfinite(u)) continue;
       points += fmt::format("{:.1f},{:.1f} ", left + spacing * static_cast<double>(a),
                             bottom - std::clamp(u, 0.0, 1.0) * plot_h);
     }
-    const bool ok = e->feasible.value_or(false);
-    feasible += ok ? 1 : 0;
-    std::string colour = "#9a9a9a";
+    const bool is_failed = e->status == store::EvalStatus::kFailed;
+    const bool ok = !is_failed && e->feasible.value_or(false);
+    std::string colour = is_failed ? kFailedColour : "#9a9a9a";
     if (ok && colour_output >= 0) {
       const double v = e->values[static_cast<std::size_t>(colour_output)];
       colour =
           std::isfinite(v) ? Viridis(c_hi > c_lo ? (v - c_lo) / (c_hi - c_lo) : 0.5) : "#9a9a9a";
     }
+    std::string style, what;
+    if (is_failed) {
+      style = fmt::format(" stroke-dasharray=\"{}\"", kFailedDash);
+      what = " (failed" + (e->error.empty() ? std::string() : ": " + Escape(e->error)) + ")";
+    } else if (!ok) {
+      style = fmt::format(" stroke-dasharray=\"{}\" stroke-opacity=\"0.7\"", kInfeasibleDash);
+      what = " (infeasible)";
+    }
     svg += fmt::format(
         "<polyline class=\"pc-line {}\" data-id=\"{}\" data-t=\"{}\" fill=\"none\" "
         "stroke=\"{}\" stroke-width=\"{}\"{} points=\"{}\"><title>evaluation {}{}</title>"
         "</polyline>\n",
-        ok ? "feasible" : "infeasible", e->evaluation_id, t, colour, ok ? 1.4 : 1.0,
-        ok ? "" : " stroke-dasharray=\"4 3\" stroke-opacity=\"0.7\"", points, e->evaluation_id,
-        ok ? "" : " (infeasible)");
+        is_failed ? "failed"
+        : ok      ? "feasible"
+                  : "infeasible",
+        e->evaluation_id, t, colour,
+        ok          ? 1.4
+        : is_failed ? 1.2
+                    : 1.0,
+        style, points, e->evaluation_id, what);
   }
   svg += "</g>\n<g class=\"pc-axes\">\n";
   for (std::size_t a = 0; a < axes.size(); ++a) {
@@ -140,14 +182,32 @@ std::string RenderParallelCoordinatesSvg(const app::StudyReport& report) {
     svg += fmt::format("<text x=\"{:.1f}\" y=\"{}\">{}</text>\n", lx + 18, top + 206,
                        ShortNumber(c_lo));
   }
+  // The two styles of lines that are not coloured: a sample line, its name to the right.
+  auto legend_entry = [&](const char* name, double y, const std::string& stroke) {
+    return fmt::format(
+        "<line class=\"legend-{0}\" x1=\"{1:.1f}\" y1=\"{2}\" x2=\"{3:.1f}\" y2=\"{2}\" {4}/>\n"
+        "<text x=\"{5:.1f}\" y=\"{6}\">{0}</text>\n",
+        name, lx, y, lx + 30, stroke, lx + 36, y + 4);
+  };
+  svg += "<g class=\"pc-legend\">\n" +
+         legend_entry("infeasible", top + 236,
+                      fmt::format("stroke=\"#9a9a9a\" stroke-dasharray=\"{}\"", kInfeasibleDash)) +
+         legend_entry("failed", top + 256,
+                      fmt::format("stroke=\"{}\" stroke-width=\"1.2\" stroke-dasharray=\"{}\"",
+                                  kFailedColour, kFailedDash)) +
+         "</g>\n";
+  const std::string not_drawn =
+      cancelled + pending == 0
+          ? std::string()
+          : fmt::format("; not drawn: {} cancelled, {} queued or running", cancelled, pending);
   svg += fmt::format(
-      "<line x1=\"{0:.1f}\" y1=\"{1}\" x2=\"{2:.1f}\" y2=\"{1}\" stroke=\"#9a9a9a\" "
-      "stroke-dasharray=\"4 3\"/>\n<text x=\"{0:.1f}\" y=\"{3}\">infeasible</text>\n",
-      lx, top + 236, lx + 30, top + 252);
+      "<text class=\"pc-counts\" x=\"{}\" y=\"{:.0f}\" font-size=\"11\">{} designs: {} feasible, "
+      "{} infeasible, {} failed{}</text>\n",
+      12, height - 30, rows.size(), feasible, infeasible, failed, not_drawn);
   svg += fmt::format(
-      "<text x=\"{}\" y=\"{:.0f}\" font-size=\"12\">{} designs ({} feasible); drag along an axis "
-      "to filter, double-click it to clear</text>\n",
-      left, height - 14, rows.size(), feasible);
+      "<text class=\"pc-hint\" x=\"{}\" y=\"{:.0f}\" font-size=\"11\">Failed lines stop where "
+      "outputs are missing. Drag along an axis to filter, double-click to clear.</text>\n",
+      12, height - 12);
   svg += "</svg>\n";
   return svg;
 }

@@ -7,8 +7,10 @@ inside the document (markers inside the frame), end labels do not cover markers,
 show their line or marker, and the fixes of issue 21 hold (staircase Pareto front with its
 reference point, root-locus arrows and a readable title, the disk plot's 270° label and colour
 bar clear of the 90° label with white at zero, the fan plot's note on the axial mode). The HTML
-report is checked for its sections and for being self-contained; `report --watch` for rewriting
-until the queue is empty and then exiting.
+report is checked for its sections and for being self-contained; the parallel coordinates for
+telling feasible, infeasible and failed designs apart (and counting the cancelled and queued
+ones); the HHC history and the carpet noise map for their plots' structure; `report --watch` for
+rewriting until the queue is empty and then exiting.
 """
 
 import math
@@ -62,7 +64,9 @@ def classes(e):
     return (e.get("class") or "").split()
 
 
-class PlotChecks(unittest.TestCase):
+class PlotAssertions(unittest.TestCase):
+    """The structure checks shared by the plot tests (no tests of its own)."""
+
     def load(self, key):
         path = FILES[key]
         self.assertTrue(path.exists(), path)
@@ -114,6 +118,8 @@ class PlotChecks(unittest.TestCase):
             self.assertTrue(shown, f"legend entry {name.text!r} shows a marker or line")
         return (fx, fy, fw, fh)
 
+
+class PlotChecks(PlotAssertions):
     def test_pareto_front(self):
         root = self.load("pareto")
         fx, fy, fw, fh = self.check_line_plot(root)
@@ -211,7 +217,7 @@ def embedded_svgs(html, section):
                                                   html[start:end], re.S)]
 
 
-class EmbeddedPlotChecks(unittest.TestCase):
+class EmbeddedPlotChecks(PlotAssertions):
     def test_sobol_bars(self):
         [root] = embedded_svgs(FILES["report:hartmann6"].read_text(), "sensitivity")
         frame = [r for r in root.iter(SVG + "rect") if "frame" in classes(r)][0]
@@ -247,6 +253,112 @@ class EmbeddedPlotChecks(unittest.TestCase):
                 x, y = map(float, point.split(","))
                 self.assertTrue(0 <= x <= width and top - 0.1 <= y <= bottom + 0.1)
         self.assertTrue(all("feasible" in classes(l) for l in lines), "ZDT1 has no constraint")
+        self.check_texts_inside(root)
+
+    def check_texts_inside(self, root):
+        """Every text that is not rotated lies inside the document."""
+        width, height = float(root.get("width")), float(root.get("height"))
+        for t in root.iter(SVG + "text"):
+            if t.get("transform"):
+                continue
+            x0, y0, x1, y1 = text_box(t)
+            self.assertTrue(x0 >= -1 and x1 <= width + 1 and y0 >= -1 and y1 <= height + 1,
+                            f"text {''.join(t.itertext())!r} inside the document")
+
+    def test_parallel_coordinates_tell_failed_infeasible_and_feasible_apart(self):
+        # The outcomes study: a feasible, two infeasible and two failed evaluations drawn, one
+        # cancelled and one queued counted (report_fixture.OUTCOME_COUNTS).
+        [root] = embedded_svgs(FILES["report:outcomes"].read_text(), "designs")
+        self.check_texts_inside(root)
+        lines = [p for p in root.iter(SVG + "polyline") if "pc-line" in classes(p)]
+        kinds = {k: [l for l in lines if k in classes(l)]
+                 for k in ("feasible", "infeasible", "failed")}
+        counts = report_fixture.OUTCOME_COUNTS
+        for kind, found in kinds.items():
+            self.assertEqual(len(found), counts[kind], kind)
+        self.assertEqual(len(lines), sum(len(f) for f in kinds.values()), "one class per line")
+        # Failed lines are drawn first and feasible ones last (coloured lines on top).
+        order = [next(k for k in kinds if k in classes(l)) for l in lines]
+        self.assertEqual(order, sorted(order, key=["failed", "infeasible", "feasible"].index))
+        axes = [l for l in root.iter(SVG + "line") if "pc-axis" in classes(l)]
+        self.assertEqual(len(axes), 4, "x1, x2, f, g")
+        for line in kinds["failed"]:
+            # Its variables are drawn, its missing outputs are not (NaN for the brushing).
+            t = line.get("data-t").split(",")
+            self.assertEqual(t[2:], ["NaN", "NaN"])
+            self.assertTrue(all(v != "NaN" for v in t[:2]))
+            self.assertEqual(len(line.get("points").split()), 2)
+            self.assertIn("failed: x1 above 1.5", "".join(line.find(SVG + "title").itertext()))
+        # Three looks, each shown in the legend with its line: stroke and dashes.
+        style = lambda e: (e.get("stroke"), e.get("stroke-dasharray"))  # noqa: E731
+        failed_style = {style(l) for l in kinds["failed"]}
+        infeasible_style = {style(l) for l in kinds["infeasible"]}
+        self.assertEqual(len(failed_style), 1)
+        self.assertEqual(len(infeasible_style), 1)
+        self.assertNotEqual(failed_style, infeasible_style)
+        self.assertTrue(all(l.get("stroke-dasharray") is None for l in kinds["feasible"]))
+        self.assertFalse({l.get("stroke") for l in kinds["feasible"]} & {
+            s for s, _ in failed_style | infeasible_style})
+        legend = [g for g in root.iter(SVG + "g") if "pc-legend" in classes(g)][0]
+        for kind, expected in (("failed", failed_style), ("infeasible", infeasible_style)):
+            [sample] = [l for l in legend if f"legend-{kind}" in classes(l)]
+            self.assertEqual({style(sample)}, expected, kind)
+            [name] = [t for t in legend if t.tag == SVG + "text" and t.text == kind]
+            self.assertAlmostEqual(float(name.get("y")) - 4, float(sample.get("y1")), places=1)
+        [note] = [t for t in root.iter(SVG + "text") if "pc-counts" in classes(t)]
+        self.assertEqual(note.text, "5 designs: 1 feasible, 2 infeasible, 2 failed; not drawn: "
+                                    "1 cancelled, 1 queued or running")
+        # The progress section names the failure's reason and counts the cancelled one.
+        html = FILES["report:outcomes"].read_text()
+        progress = html[html.index('<section id="progress"'):html.index('<section id="best"')]
+        self.assertIn("<td>2</td><td>x1 above 1.5</td>", progress)
+        self.assertIn("<td>7</td><td>1</td><td>0</td><td>3</td><td>2</td><td>1</td>", progress)
+
+    def test_hhc_history(self):
+        html = FILES["report:fast-hhc"].read_text()
+        section = html[html.index('<section id="hhc"'):]
+        section = section[:section.index("</section>")]
+        rows = re.findall(r"<tr><td>(\d+)</td><td>([^<]+)</td>", section)
+        self.assertGreaterEqual(len(rows), 3, "the uncontrolled response and two updates")
+        self.assertEqual([int(u) for u, _ in rows], list(range(len(rows))))
+        self.assertEqual(float(rows[0][1]), 1.0, "J is 1 before control (Eq. 7.65 normalized)")
+        self.assertLess(float(rows[-1][1]), 0.5, "vibration HHC lowers J")
+        headers = re.findall(r"<th>([^<]+)</th>", section)
+        self.assertIn("peak [deg]", headers)
+        self.assertIn("j_p [W]", headers)
+        plots = embedded_svgs(html, "hhc")
+        titles = ["".join(t.itertext()) for p in plots for t in p.iter(SVG + "text")
+                  if "title" in classes(t)]
+        self.assertEqual(len(plots), 4, titles)
+        for root, what in zip(plots, ("HHC convergence", "controlled components",
+                                      "flap deflection", "4/rev hub loads")):
+            with self.subTest(plot=what):
+                self.assertTrue(any(what in t for t in titles))
+                self.check_line_plot(root)
+        self.assertEqual(html.count('<section id="hhc"'), 1)
+
+    def test_carpet_noise_map(self):
+        html = FILES["report:fast-rotor"].read_text()
+        section = html[html.index('<section id="noise"'):]
+        section = section[:section.index("</section>")]
+        carpet = [ET.fromstring(m) for m in re.findall(r"<svg xmlns=.*?</svg>", section, re.S)
+                  if 'class="cells"' in m]
+        self.assertEqual(len(carpet), 1)
+        root = carpet[0]
+        self.check_texts_inside(root)
+        for c in ("x-label", "y-label", "bar-label"):
+            [label] = [t for t in root.iter(SVG + "text") if c in classes(t)]
+            self.assertRegex("".join(label.itertext()), r"\[.+\]", f"{c} has units")
+        frame = [r for r in root.iter(SVG + "rect") if r.get("fill") == "none"]
+        fx, fy = float(frame[0].get("x")), float(frame[0].get("y"))
+        fw, fh = float(frame[0].get("width")), float(frame[0].get("height"))
+        cells = list(next(g for g in root.iter(SVG + "g") if "cells" in classes(g)))
+        self.assertGreater(len(cells), 16)
+        for r in cells:
+            x, y = float(r.get("x")), float(r.get("y"))
+            self.assertTrue(fx - 0.6 <= x and x + float(r.get("width")) <= fx + fw + 0.6 and
+                            fy - 0.6 <= y and y + float(r.get("height")) <= fy + fh + 0.6,
+                            "cell inside the frame")
 
 
 class ReportChecks(unittest.TestCase):
@@ -254,7 +366,7 @@ class ReportChecks(unittest.TestCase):
         return FILES[f"report:{study}"].read_text()
 
     def test_sections_and_self_contained(self):
-        for study in ["branin-ego", "zdt1-ego", "hartmann6", "fast-rotor"]:
+        for study in report_fixture.REPORTED_STUDIES:
             h = self.html(study)
             for section in ["summary", "progress", "best", "ego", "designs", "pareto", "fits",
                             "sensitivity", "rotor", "noise", "hhc"]:
