@@ -1,6 +1,6 @@
 """Studies for the report tests, made by the real binary in a scratch directory.
 
-One database with: branin-ego (single-objective EGO), zdt1-ego (EHVI EGO, a Pareto front),
+One database with: branin-ego (single-objective EGO, two runs), zdt1-ego (EHVI EGO, a Pareto front),
 hartmann6 (an OLH sample, a kriging fit and a Sobol' run), fast-rotor (configuration 2 at
 the BVI condition, fidelity "fast": four OLH designs and the baseline, with hub-load histories),
 outcomes (a `command` study with a feasible, two infeasible, two failed, one cancelled and one
@@ -120,6 +120,7 @@ def build(directory):
     directory = pathlib.Path(directory)
     rs(directory, "study", "create", "--spec", BENCH / "branin_ego.toml")
     rs(directory, "ego", "run", "branin-ego", "--jobs", "2")
+    rs(directory, "ego", "run", "branin-ego", "--jobs", "2", "--max-iterations", "2")  # run 1
     rs(directory, "study", "create", "--spec", BENCH / "zdt1_ego.toml")
     rs(directory, "ego", "run", "zdt1-ego", "--jobs", "2")
     rs(directory, "study", "create", "--spec", BENCH / "hartmann6.toml")

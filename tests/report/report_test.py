@@ -337,7 +337,7 @@ class EmbeddedPlotChecks(PlotAssertions):
                 self.check_line_plot(root)
         self.assertEqual(html.count('<section id="hhc"'), 1)
 
-    def test_carpet_noise_map(self):
+    def test_carpet_noise_map_and_microphone(self):
         html = FILES["report:fast-rotor"].read_text()
         section = html[html.index('<section id="noise"'):]
         section = section[:section.index("</section>")]
@@ -352,6 +352,11 @@ class EmbeddedPlotChecks(PlotAssertions):
         frame = [r for r in root.iter(SVG + "rect") if r.get("fill") == "none"]
         fx, fy = float(frame[0].get("x")), float(frame[0].get("y"))
         fw, fh = float(frame[0].get("width")), float(frame[0].get("height"))
+        # The skid microphone's pressure over one revolution: a line plot like the others.
+        microphone = [ET.fromstring(m) for m in re.findall(r"<svg xmlns=.*?</svg>", section, re.S)
+                      if "pressure at the skid microphone" in m]
+        self.assertEqual(len(microphone), 1)
+        self.check_line_plot(microphone[0])
         cells = list(next(g for g in root.iter(SVG + "g") if "cells" in classes(g)))
         self.assertGreater(len(cells), 16)
         for r in cells:
@@ -378,6 +383,24 @@ class ReportChecks(unittest.TestCase):
             ids = re.findall(r'\sid="([^"]+)"', h)
             self.assertEqual(len(ids), len(set(ids)), f"{study}: ids are unique")
             self.assertIn('<svg xmlns="http://www.w3.org/2000/svg" id="pc"', h)
+
+    def test_ego_convergence_of_each_run(self):
+        # branin-ego has two EGO runs: each run is a row of the runs table and a series (its
+        # legend entry) in each of the three panels: best value, w, largest criterion.
+        html = self.html("branin-ego")
+        section = html[html.index('<section id="ego"'):]
+        section = section[:section.index("</section>")]
+        table = section[section.index('<table class="ego-runs">'):section.index("</table>")]
+        self.assertEqual(re.findall(r"<tr><td>(\d+)</td>", table), ["0", "1"])
+        [root] = embedded_svgs(html, "ego")
+        panels = [p for p in root if p.tag == SVG + "svg" and "panel" in classes(p)]
+        self.assertEqual(len(panels), 3)
+        for panel, what in zip(panels, ("best", "w", "largest")):
+            legend = [g for g in panel.iter(SVG + "g") if "legend" in classes(g)][0]
+            names = [t.text for t in legend.iter(SVG + "text")]
+            for run in ("0", "1"):
+                self.assertTrue(any(n.startswith(f"run {run} {what}") for n in names),
+                                f"{what}: run {run} in {names}")
 
     def test_study_specific_parts(self):
         branin = self.html("branin-ego")
