@@ -266,6 +266,38 @@ class BrowserTest(unittest.TestCase):
         self.assertEqual(b.evaluate("document.querySelectorAll('.pc-line.filtered').length"), 0)
         self.assertEqual(b.errors(), [])
 
+    def test_brushing_keeps_failed_lines_on_their_variables_only(self):
+        # The outcomes study: two failed lines (x1 near its upper bound, no f or g), two
+        # infeasible and one feasible. A brush on x1's upper half keeps the failed lines; a brush
+        # on the objective f then drops them, as they have no value there.
+        b = self.browser
+        b.load(FILES["report:outcomes"])
+        b.evaluate("document.getElementById('pc').scrollIntoView({block: 'center'})")
+
+        def drag(axis, start, end):
+            box = b.evaluate("(() => { const r = document.querySelector('.pc-hit[data-axis=\"%d\"]')"
+                             ".getBoundingClientRect(); return [r.left, r.top, r.width, r.height];"
+                             " })()" % axis)
+            x = box[0] + box[2] / 2
+            b.mouse("mousePressed", x, box[1] + box[3] * start)
+            b.mouse("mouseMoved", x, box[1] + box[3] * (start + end) / 2)
+            b.mouse("mouseMoved", x, box[1] + box[3] * end)
+            b.mouse("mouseReleased", x, box[1] + box[3] * end)
+
+        def kept(kind):
+            return b.evaluate(f"document.querySelectorAll('.pc-line.{kind}:not(.filtered)').length")
+
+        self.assertEqual(b.evaluate("document.getElementById('pc-count').textContent"),
+                         "5 of 5 designs selected")
+        drag(0, 0.01, 0.5)  # x1 in the upper half of [-2, 2] m
+        self.assertEqual(kept("failed"), 2, "failed designs pass through x1's upper half")
+        self.assertEqual(kept("feasible"), 0, "the feasible design has x1 = -0.5 m")
+        drag(2, 0.5, 1.2)  # f in the lower half of its range (the drag ends below the axis)
+        self.assertEqual(kept("failed"), 0, "a failed design has no f")
+        selected = b.evaluate("document.getElementById('pc-count').textContent")
+        self.assertRegex(selected, r"^[0-2] of 5 designs selected$")
+        self.assertEqual(b.errors(), [])
+
 
 if __name__ == "__main__":
     unittest.main()
