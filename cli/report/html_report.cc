@@ -281,8 +281,9 @@ std::string HhcHistory(const app::StudyReport& r) {
     h += fmt::format("<p>{} control of evaluation {}: {} periodic re-solves</p>\n",
                      Escape(hhc.at("control").get<std::string>()), r.rotor->evaluation_id,
                      hhc.at("plant_solves").get<int>());
-    h += "<table class=\"hhc\">\n" +
-         Row({"update", "J", "c_wu", "peak [deg]", "j_v", "j_p [W]", "wake residual"}, true);
+    h += "<table class=\"hhc\">\n" + Row({"update", "J [-]", "c_wu [-]", "peak [deg]", "j_v [-]",
+                                          "j_p [W]", "wake residual [-]"},
+                                         true);
     for (const auto& u : hhc.at("updates")) {
       h += Row({fmt::format("{}", u.at("update").get<int>()),
                 fmt::format("{:.4g}", u.at("cost").get<double>()),

@@ -324,6 +324,9 @@ class EmbeddedPlotChecks(PlotAssertions):
         self.assertEqual(float(rows[0][1]), 1.0, "J is 1 before control (Eq. 7.65 normalized)")
         self.assertLess(float(rows[-1][1]), 0.5, "vibration HHC lowers J")
         headers = re.findall(r"<th>([^<]+)</th>", section)
+        self.assertEqual(headers[0], "update")
+        for header in headers[1:]:
+            self.assertRegex(header, r"\[.+\]$", "HHC table columns have units")
         self.assertIn("peak [deg]", headers)
         self.assertIn("j_p [W]", headers)
         plots = embedded_svgs(html, "hhc")
