@@ -14,9 +14,10 @@ placeholders and `%` are translated, each query sees the workers' newest commits
 database, an empty one and a newer schema are refused with their messages.
 """
 
-import datetime
+import json
 import os
 import pathlib
+import sqlite3
 import subprocess
 import sys
 import tempfile
@@ -200,6 +201,18 @@ class SameOnBothStores:
         self.assertIsInstance(rows[1]["u_deg"], list)
         self.assertLess(rows[-1]["cost"], rows[0]["cost"])
         self.assertEqual(self.check_same("hhc_updates", "branin"), [])
+        # And both against plain sqlite3 on the copy: the view's rows, the JSON lists parsed.
+        with sqlite3.connect(f"file:{COPY}?mode=ro", uri=True) as c:
+            cur = c.execute('SELECT * FROM v_hhc_updates WHERE study = ? '
+                            'ORDER BY evaluation_id, "update"', ("baseline-dual-servo-hhc",))
+            names = [d[0] for d in cur.description]
+            raw = [dict(zip(names, r)) for r in cur.fetchall()]
+        self.assertEqual(len(raw), len(rows))
+        for r, g in zip(raw, rows):
+            self.assertEqual(list(g.keys()), names)
+            for k, v in r.items():
+                expected = json.loads(v) if k in ("u_deg", "z", "z_predicted") and v else v
+                self.assertTrue(base.same(g[k], expected), f"{k}: {g[k]!r} != {expected!r}")
 
     def test_sql_with_placeholders(self):
         statement = ("SELECT name, '?%' AS literal, 100 AS \"a?b\" FROM study -- a '?' here\n"
