@@ -68,6 +68,8 @@ check_common() {  # check_common RUN
   done
   grep -q 'Fan plot of evaluation' "$DEMO_OUT/demo-rotor-ego.html" || fail "run $run: rotor report has no fan plot"
   grep -q 'class="sobol"' "$DEMO_OUT/hartmann6.html" || fail "run $run: hartmann6 report has no Sobol' indices"
+  grep -qF "demo: the study reports are in $DEMO_OUT/" "$work/run$run.log" ||
+    fail "run $run: the demo does not say where the reports are"
   # Every EGO run stopped, for a reason the demo's settings lead to.
   expect "run $run: every EGO run stopped" "SELECT count(*) FROM ego_run WHERE state <> 'stopped'" 0
   local rotor_reasons=max_iterations  # one per EGO run so far

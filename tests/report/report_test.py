@@ -387,6 +387,30 @@ class ReportChecks(unittest.TestCase):
             self.assertEqual(len(ids), len(set(ids)), f"{study}: ids are unique")
             self.assertIn('<svg xmlns="http://www.w3.org/2000/svg" id="pc"', h)
 
+    def section(self, study, name):
+        html = self.html(study)
+        part = html[html.index(f'<section id="{name}"'):]
+        return part[:part.index("</section>")]
+
+    def test_summary_best_designs_and_failures_of_the_outcomes_study(self):
+        summary = self.section("outcomes", "summary")
+        self.assertIn("<tr><td>evaluator identity</td><td><code>command:v2;", summary)
+        self.assertIn('<tr><td>x1</td><td><span class="num">-2</span></td><td><span '
+                      'class="num">2</span></td><td>m</td>', summary)
+        self.assertIn("<tr><td>f</td><td>objective</td><td>m^2</td>", summary)
+        self.assertIn("<tr><td>g</td><td>constraint</td><td>m</td>", summary)
+        self.assertIn("<details><summary>study spec</summary><pre>", summary)
+        self.assertIn('name = &quot;outcomes&quot;', summary)
+        # Only the feasible design is among the best; the failed and infeasible are not.
+        best = self.section("outcomes", "best")
+        self.assertEqual(len(re.findall(r'<tr data-evaluation="(\d+)">', best)), 1)
+        self.assertIn('<td><span class="num">-0.5</span></td><td><span class="num">-0.5</span>'
+                      '</td><td><span class="num">0.5</span></td><td><span class="num">-1.5</span>',
+                      best, "x1, x2, f, g of the feasible design")
+        self.assertIn("<th>x1 [m]</th><th>x2 [m]</th><th>f [m^2]</th><th>g [m]</th>", best)
+        progress = self.section("outcomes", "progress")
+        self.assertIn("<tr><td>2</td><td>x1 above 1.5</td></tr>", progress)
+
     def test_ego_convergence_of_each_run(self):
         # branin-ego has two EGO runs: each run is a row of the runs table and a series (its
         # legend entry) in each of the three panels: best value, w, largest criterion.
