@@ -186,6 +186,8 @@ class PlotChecks(PlotAssertions):
             texts = {"".join(t.itertext()): t for t in root.iter(SVG + "text")}
             self.assertIn("270° retreating", texts)
             self.assertIn("90° advancing", texts)
+            [units] = [t for t in root.iter(SVG + "text") if "units" in classes(t)]
+            self.assertRegex("".join(units.itertext()), r"\[.+\]", "the colour bar's units")
             for t in root.iter(SVG + "text"):
                 x0, _, x1, _ = text_box(t)
                 self.assertTrue(x0 >= 0 and x1 <= width, f"{t.text!r} inside")
