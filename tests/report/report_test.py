@@ -7,8 +7,10 @@ inside the document (markers inside the frame), end labels do not cover markers,
 show their line or marker, and the fixes of issue 21 hold (staircase Pareto front with its
 reference point, root-locus arrows and a readable title, the disk plot's 270° label and colour
 bar clear of the 90° label with white at zero, the fan plot's note on the axial mode). The HTML
-report is checked for its sections and for being self-contained; `report --watch` for rewriting
-until the queue is empty and then exiting.
+report is checked for its sections and for being self-contained; the parallel coordinates for
+telling feasible, infeasible and failed designs apart (and counting the cancelled and queued
+ones); the HHC history and the carpet noise map for their plots' structure; `report --watch` for
+rewriting until the queue is empty and then exiting.
 """
 
 import math
@@ -62,7 +64,9 @@ def classes(e):
     return (e.get("class") or "").split()
 
 
-class PlotChecks(unittest.TestCase):
+class PlotAssertions(unittest.TestCase):
+    """The structure checks shared by the plot tests (no tests of its own)."""
+
     def load(self, key):
         path = FILES[key]
         self.assertTrue(path.exists(), path)
@@ -114,6 +118,8 @@ class PlotChecks(unittest.TestCase):
             self.assertTrue(shown, f"legend entry {name.text!r} shows a marker or line")
         return (fx, fy, fw, fh)
 
+
+class PlotChecks(PlotAssertions):
     def test_pareto_front(self):
         root = self.load("pareto")
         fx, fy, fw, fh = self.check_line_plot(root)
@@ -180,6 +186,8 @@ class PlotChecks(unittest.TestCase):
             texts = {"".join(t.itertext()): t for t in root.iter(SVG + "text")}
             self.assertIn("270° retreating", texts)
             self.assertIn("90° advancing", texts)
+            [units] = [t for t in root.iter(SVG + "text") if "units" in classes(t)]
+            self.assertRegex("".join(units.itertext()), r"\[.+\]", "the colour bar's units")
             for t in root.iter(SVG + "text"):
                 x0, _, x1, _ = text_box(t)
                 self.assertTrue(x0 >= 0 and x1 <= width, f"{t.text!r} inside")
@@ -211,7 +219,7 @@ def embedded_svgs(html, section):
                                                   html[start:end], re.S)]
 
 
-class EmbeddedPlotChecks(unittest.TestCase):
+class EmbeddedPlotChecks(PlotAssertions):
     def test_sobol_bars(self):
         [root] = embedded_svgs(FILES["report:hartmann6"].read_text(), "sensitivity")
         frame = [r for r in root.iter(SVG + "rect") if "frame" in classes(r)][0]
@@ -247,6 +255,120 @@ class EmbeddedPlotChecks(unittest.TestCase):
                 x, y = map(float, point.split(","))
                 self.assertTrue(0 <= x <= width and top - 0.1 <= y <= bottom + 0.1)
         self.assertTrue(all("feasible" in classes(l) for l in lines), "ZDT1 has no constraint")
+        self.check_texts_inside(root)
+
+    def check_texts_inside(self, root):
+        """Every text that is not rotated lies inside the document."""
+        width, height = float(root.get("width")), float(root.get("height"))
+        for t in root.iter(SVG + "text"):
+            if t.get("transform"):
+                continue
+            x0, y0, x1, y1 = text_box(t)
+            self.assertTrue(x0 >= -1 and x1 <= width + 1 and y0 >= -1 and y1 <= height + 1,
+                            f"text {''.join(t.itertext())!r} inside the document")
+
+    def test_parallel_coordinates_tell_failed_infeasible_and_feasible_apart(self):
+        # The outcomes study: a feasible, two infeasible and two failed evaluations drawn, one
+        # cancelled and one queued counted (report_fixture.OUTCOME_COUNTS).
+        [root] = embedded_svgs(FILES["report:outcomes"].read_text(), "designs")
+        self.check_texts_inside(root)
+        lines = [p for p in root.iter(SVG + "polyline") if "pc-line" in classes(p)]
+        kinds = {k: [l for l in lines if k in classes(l)]
+                 for k in ("feasible", "infeasible", "failed")}
+        counts = report_fixture.OUTCOME_COUNTS
+        for kind, found in kinds.items():
+            self.assertEqual(len(found), counts[kind], kind)
+        self.assertEqual(len(lines), sum(len(f) for f in kinds.values()), "one class per line")
+        # Failed lines are drawn first and feasible ones last (coloured lines on top).
+        order = [next(k for k in kinds if k in classes(l)) for l in lines]
+        self.assertEqual(order, sorted(order, key=["failed", "infeasible", "feasible"].index))
+        axes = [l for l in root.iter(SVG + "line") if "pc-axis" in classes(l)]
+        self.assertEqual(len(axes), 4, "x1, x2, f, g")
+        for line in kinds["failed"]:
+            # Its variables are drawn, its missing outputs are not (NaN for the brushing).
+            t = line.get("data-t").split(",")
+            self.assertEqual(t[2:], ["NaN", "NaN"])
+            self.assertTrue(all(v != "NaN" for v in t[:2]))
+            self.assertEqual(len(line.get("points").split()), 2)
+            self.assertIn("failed: x1 above 1.5", "".join(line.find(SVG + "title").itertext()))
+        # Three looks, each shown in the legend with its line: stroke and dashes.
+        style = lambda e: (e.get("stroke"), e.get("stroke-dasharray"))  # noqa: E731
+        failed_style = {style(l) for l in kinds["failed"]}
+        infeasible_style = {style(l) for l in kinds["infeasible"]}
+        self.assertEqual(len(failed_style), 1)
+        self.assertEqual(len(infeasible_style), 1)
+        self.assertNotEqual(failed_style, infeasible_style)
+        self.assertTrue(all(l.get("stroke-dasharray") is None for l in kinds["feasible"]))
+        self.assertFalse({l.get("stroke") for l in kinds["feasible"]} & {
+            s for s, _ in failed_style | infeasible_style})
+        legend = [g for g in root.iter(SVG + "g") if "pc-legend" in classes(g)][0]
+        for kind, expected in (("failed", failed_style), ("infeasible", infeasible_style)):
+            [sample] = [l for l in legend if f"legend-{kind}" in classes(l)]
+            self.assertEqual({style(sample)}, expected, kind)
+            [name] = [t for t in legend if t.tag == SVG + "text" and t.text == kind]
+            self.assertAlmostEqual(float(name.get("y")) - 4, float(sample.get("y1")), places=1)
+        [note] = [t for t in root.iter(SVG + "text") if "pc-counts" in classes(t)]
+        self.assertEqual(note.text, "5 designs: 1 feasible, 2 infeasible, 2 failed; not drawn: "
+                                    "1 cancelled, 1 queued or running")
+        # The progress section names the failure's reason and counts the cancelled one.
+        html = FILES["report:outcomes"].read_text()
+        progress = html[html.index('<section id="progress"'):html.index('<section id="best"')]
+        self.assertIn("<td>2</td><td>x1 above 1.5</td>", progress)
+        self.assertIn("<td>7</td><td>1</td><td>0</td><td>3</td><td>2</td><td>1</td>", progress)
+
+    def test_hhc_history(self):
+        html = FILES["report:fast-hhc"].read_text()
+        section = html[html.index('<section id="hhc"'):]
+        section = section[:section.index("</section>")]
+        rows = re.findall(r"<tr><td>(\d+)</td><td>([^<]+)</td>", section)
+        self.assertGreaterEqual(len(rows), 3, "the uncontrolled response and two updates")
+        self.assertEqual([int(u) for u, _ in rows], list(range(len(rows))))
+        self.assertEqual(float(rows[0][1]), 1.0, "J is 1 before control (Eq. 7.65 normalized)")
+        self.assertLess(float(rows[-1][1]), 0.5, "vibration HHC lowers J")
+        headers = re.findall(r"<th>([^<]+)</th>", section)
+        self.assertEqual(headers[0], "update")
+        for header in headers[1:]:
+            self.assertRegex(header, r"\[.+\]$", "HHC table columns have units")
+        self.assertIn("peak [deg]", headers)
+        self.assertIn("j_p [W]", headers)
+        plots = embedded_svgs(html, "hhc")
+        titles = ["".join(t.itertext()) for p in plots for t in p.iter(SVG + "text")
+                  if "title" in classes(t)]
+        self.assertEqual(len(plots), 4, titles)
+        for root, what in zip(plots, ("HHC convergence", "controlled components",
+                                      "flap deflection", "4/rev hub loads")):
+            with self.subTest(plot=what):
+                self.assertTrue(any(what in t for t in titles))
+                self.check_line_plot(root)
+        self.assertEqual(html.count('<section id="hhc"'), 1)
+
+    def test_carpet_noise_map_and_microphone(self):
+        html = FILES["report:fast-rotor"].read_text()
+        section = html[html.index('<section id="noise"'):]
+        section = section[:section.index("</section>")]
+        carpet = [ET.fromstring(m) for m in re.findall(r"<svg xmlns=.*?</svg>", section, re.S)
+                  if 'class="cells"' in m]
+        self.assertEqual(len(carpet), 1)
+        root = carpet[0]
+        self.check_texts_inside(root)
+        for c in ("x-label", "y-label", "bar-label"):
+            [label] = [t for t in root.iter(SVG + "text") if c in classes(t)]
+            self.assertRegex("".join(label.itertext()), r"\[.+\]", f"{c} has units")
+        frame = [r for r in root.iter(SVG + "rect") if r.get("fill") == "none"]
+        fx, fy = float(frame[0].get("x")), float(frame[0].get("y"))
+        fw, fh = float(frame[0].get("width")), float(frame[0].get("height"))
+        # The skid microphone's pressure over one revolution: a line plot like the others.
+        microphone = [ET.fromstring(m) for m in re.findall(r"<svg xmlns=.*?</svg>", section, re.S)
+                      if "pressure at the skid microphone" in m]
+        self.assertEqual(len(microphone), 1)
+        self.check_line_plot(microphone[0])
+        cells = list(next(g for g in root.iter(SVG + "g") if "cells" in classes(g)))
+        self.assertGreater(len(cells), 16)
+        for r in cells:
+            x, y = float(r.get("x")), float(r.get("y"))
+            self.assertTrue(fx - 0.6 <= x and x + float(r.get("width")) <= fx + fw + 0.6 and
+                            fy - 0.6 <= y and y + float(r.get("height")) <= fy + fh + 0.6,
+                            "cell inside the frame")
 
 
 class ReportChecks(unittest.TestCase):
@@ -254,7 +376,7 @@ class ReportChecks(unittest.TestCase):
         return FILES[f"report:{study}"].read_text()
 
     def test_sections_and_self_contained(self):
-        for study in ["branin-ego", "zdt1-ego", "hartmann6", "fast-rotor"]:
+        for study in report_fixture.REPORTED_STUDIES:
             h = self.html(study)
             for section in ["summary", "progress", "best", "ego", "designs", "pareto", "fits",
                             "sensitivity", "rotor", "noise", "hhc"]:
@@ -266,6 +388,48 @@ class ReportChecks(unittest.TestCase):
             ids = re.findall(r'\sid="([^"]+)"', h)
             self.assertEqual(len(ids), len(set(ids)), f"{study}: ids are unique")
             self.assertIn('<svg xmlns="http://www.w3.org/2000/svg" id="pc"', h)
+
+    def section(self, study, name):
+        html = self.html(study)
+        part = html[html.index(f'<section id="{name}"'):]
+        return part[:part.index("</section>")]
+
+    def test_summary_best_designs_and_failures_of_the_outcomes_study(self):
+        summary = self.section("outcomes", "summary")
+        self.assertIn("<tr><td>evaluator identity</td><td><code>command:v2;", summary)
+        self.assertIn('<tr><td>x1</td><td><span class="num">-2</span></td><td><span '
+                      'class="num">2</span></td><td>m</td>', summary)
+        self.assertIn("<tr><td>f</td><td>objective</td><td>m^2</td>", summary)
+        self.assertIn("<tr><td>g</td><td>constraint</td><td>m</td>", summary)
+        self.assertIn("<details><summary>study spec</summary><pre>", summary)
+        self.assertIn('name = &quot;outcomes&quot;', summary)
+        # Only the feasible design is among the best; the failed and infeasible are not.
+        best = self.section("outcomes", "best")
+        self.assertEqual(len(re.findall(r'<tr data-evaluation="(\d+)">', best)), 1)
+        self.assertIn('<td><span class="num">-0.5</span></td><td><span class="num">-0.5</span>'
+                      '</td><td><span class="num">0.5</span></td><td><span class="num">-1.5</span>',
+                      best, "x1, x2, f, g of the feasible design")
+        self.assertIn("<th>x1 [m]</th><th>x2 [m]</th><th>f [m^2]</th><th>g [m]</th>", best)
+        progress = self.section("outcomes", "progress")
+        self.assertIn("<tr><td>2</td><td>x1 above 1.5</td></tr>", progress)
+
+    def test_ego_convergence_of_each_run(self):
+        # branin-ego has two EGO runs: each run is a row of the runs table and a series (its
+        # legend entry) in each of the three panels: best value, w, largest criterion.
+        html = self.html("branin-ego")
+        section = html[html.index('<section id="ego"'):]
+        section = section[:section.index("</section>")]
+        table = section[section.index('<table class="ego-runs">'):section.index("</table>")]
+        self.assertEqual(re.findall(r"<tr><td>(\d+)</td>", table), ["0", "1"])
+        [root] = embedded_svgs(html, "ego")
+        panels = [p for p in root if p.tag == SVG + "svg" and "panel" in classes(p)]
+        self.assertEqual(len(panels), 3)
+        for panel, what in zip(panels, ("best", "w", "largest")):
+            legend = [g for g in panel.iter(SVG + "g") if "legend" in classes(g)][0]
+            names = [t.text for t in legend.iter(SVG + "text")]
+            for run in ("0", "1"):
+                self.assertTrue(any(n.startswith(f"run {run} {what}") for n in names),
+                                f"{what}: run {run} in {names}")
 
     def test_study_specific_parts(self):
         branin = self.html("branin-ego")
