@@ -2,3 +2,4 @@ rotorstudy_bench(bench_response SOURCES response_bench.cc LIBS rotorstudy_engine
 rotorstudy_bench(response_docs SOURCES response_docs.cc LIBS rotorstudy_cli)
 rotorstudy_bench(stall_sweep SOURCES stall_sweep.cc LIBS rotorstudy_engine_problem)
 rotorstudy_bench(eval_capture SOURCES eval_capture.cc LIBS rotorstudy_engine_problem)
+rotorstudy_bench(integrator_accuracy SOURCES integrator_accuracy.cc LIBS rotorstudy_engine_problem)

@@ -141,6 +141,12 @@ constexpr FidelitySettingRow kFidelitySettings[] = {
            v >= 0.5 ? rotor::TrimSolverMethod::kKinsolNewton : rotor::TrimSolverMethod::kBroyden;
      }},
     {"trim_tolerance", [](double v, auto&, auto& f) { f.trim_tolerance = v; }},
+    {"integrator",  // 0 RK4, 1 CVODE Adams, 2 CVODE BDF (the revolutions at the step)
+     [](double v, auto&, auto& f) {
+       f.integration.method = static_cast<rotor::TimeIntegratorMethod>(Rounded(v));
+     }},
+    {"integrator_rtol", [](double v, auto&, auto& f) { f.integration.relative_tolerance = v; }},
+    {"integrator_atol", [](double v, auto&, auto& f) { f.integration.absolute_tolerance = v; }},
     {"periodicity_tolerance", [](double v, auto&, auto& f) { f.periodicity_tolerance = v; }},
 };
 
@@ -166,7 +172,7 @@ std::string RotorFidelity::Canonical() const {
       "inflow={},wake_step={},wake_revs={},updates={},sweeps={},core={},growth={},relax={},dual={}/"
       "{},"
       "gw={},gtol={},fp={}/{}/{},extra={},tol={},{},iters={},path={},free={},dcore={},gavg={},"
-      "bound={}{})",
+      "bound={}{}{})",
       level, static_cast<int>(m.attached_flow), m.dynamic_stall ? 1 : 0, m.prandtl_glauert ? 1 : 0,
       FormatExact(m.lift_curve_slope), FormatExact(m.profile_drag), m.num_strips,
       FormatExact(m.root_cutout), static_cast<int>(m.spacing), FormatExact(f.azimuth_step_deg),
@@ -186,7 +192,13 @@ std::string RotorFidelity::Canonical() const {
       // of existing specs stay what they were.
       f.trim_solver == rotor::TrimSolverMethod::kBroyden
           ? std::string()
-          : fmt::format(",trim={}", rotor::ToString(f.trim_solver)));
+          : fmt::format(",trim={}", rotor::ToString(f.trim_solver)),
+      // RK4 ignores the CVODE tolerances: they name themselves only with CVODE.
+      f.integration.method == rotor::TimeIntegratorMethod::kRk4
+          ? std::string()
+          : fmt::format(",integrator={}/{}/{}", rotor::ToString(f.integration.method),
+                        FormatExact(f.integration.relative_tolerance),
+                        FormatExact(f.integration.absolute_tolerance)));
 }
 
 RotorFidelity ResolveRotorFidelity(const Fidelity& fidelity) {

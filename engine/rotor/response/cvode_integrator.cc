@@ -95,20 +95,33 @@ CvodeIntegration IntegrateWithCvode(const BladeAeroelasticModel& model,
   };
   BladeSnapshot snapshot = model.MakeSnapshot();
   std::vector<double> derivative(static_cast<std::size_t>(n));
+  std::vector<StallSwitch> before;
   for (int s = 0; s < steps; ++s) {
     const double psi = psi0 + s * dpsi;
     double* y = N_VGetArrayPointer(c.y);
     if (record) {
       model.Evaluate(psi, y, controls, flight, switches, derivative.data(), &snapshot);
+      ++out.snapshot_evaluations;
       record(s, psi, y, snapshot);
     }
     sunrealtype reached = psi;
     const int f = CVode(c.mem, psi + dpsi, c.y, &reached, CV_NORMAL);
     if (f < 0) return fail(fmt::format("step to psi = {:.6g} rad", psi + dpsi), f);
     if (switches != nullptr) {
+      before.assign(switches, switches + model.num_strips());
       model.UpdateStall(psi + dpsi, N_VGetArrayPointer(c.y), controls, flight, dpsi, switches);
-      accumulate();
-      CVodeReInit(c.mem, psi + dpsi, c.y);  // the switches changed the right-hand side
+      bool changed = false;
+      for (int i = 0; i < model.num_strips(); ++i) {
+        changed =
+            changed || before[i].phase != switches[i].phase || before[i].sign != switches[i].sign;
+      }
+      if (changed) {  // the right-hand side jumps: restart from the interpolated state
+        accumulate();
+        ++out.restarts;
+        if (int f = CVodeReInit(c.mem, psi + dpsi, c.y); f != CV_SUCCESS) {
+          return fail("CVodeReInit", f);
+        }
+      }
     }
   }
   accumulate();

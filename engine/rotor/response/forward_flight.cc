@@ -12,6 +12,7 @@
 #include "engine/core/errors.h"
 #include "engine/rotor/inflow/momentum_inflow.h"
 #include "engine/rotor/response/blade_integrator.h"
+#include "engine/rotor/solvers/blade_time_integrator.h"
 #include "engine/rotor/solvers/trim_solver.h"
 
 namespace rotorstudy::rotor {
@@ -58,7 +59,8 @@ class Solver {
         aircraft_(aircraft),
         options_(options),
         cancel_(cancel),
-        integrator_(model) {
+        integrator_(model, options.integration),
+        jacobian_integrator_(model) {
     for (int k = 0; k < model.num_modes(); ++k) {
       if (!model.IsFrozen(k)) active_.push_back(k);
     }
@@ -99,9 +101,12 @@ class Solver {
            q_area_;
   }
   FlightInputs Flight(double alpha, bool* ok) const;
-  Evaluation Revolution(const Eigen::VectorXd& z, double step_deg, bool accept, bool record);
+  // One revolution at step_deg by the production integrator (options_.integration), or by RK4
+  // (`production` false: the Broyden Jacobian's coarse revolutions).
+  Evaluation Revolution(const Eigen::VectorXd& z, double step_deg, bool accept, bool record,
+                        bool production = true);
   // Forward differences of revolutions at `step` [deg] from the carried state.
-  bool Jacobian(const Eigen::VectorXd& z, double step, Eigen::MatrixXd* jac);
+  bool Jacobian(const Eigen::VectorXd& z, double step, bool production, Eigen::MatrixXd* jac);
   ResponseTermination Stage(double tolerance_scale, Eigen::VectorXd* z, Evaluation* last);
   void BuildWake(double alpha);
   // One update of the wake–trim fixed point (see ForwardFlightOptions::wake_updates).
@@ -124,7 +129,8 @@ class Solver {
   AircraftParameters aircraft_;
   ForwardFlightOptions options_;
   const std::atomic<bool>* cancel_;
-  BladeIntegrator integrator_;
+  BladeTimeIntegrator integrator_;       // the revolutions at the production step
+  BladeIntegrator jacobian_integrator_;  // RK4 revolutions of the Broyden Jacobian
   std::vector<int> active_;
   int na_ = 0, nu_ = 0;
   double q_area_ = 0.0, weight_ = 0.0, drag_ = 0.0;
@@ -172,7 +178,7 @@ FlightInputs Solver::Flight(double alpha, bool* ok) const {
 }
 
 Solver::Evaluation Solver::Revolution(const Eigen::VectorXd& z, double step_deg, bool accept,
-                                      bool record) {
+                                      bool record, bool production) {
   const int n = model_.num_modes();
   const int steps = StepsPerRevolution(step_deg);
   const double dpsi = kTwoPi / steps;
@@ -274,10 +280,18 @@ Solver::Evaluation Solver::Revolution(const Eigen::VectorXd& z, double step_deg,
       }
     }
   };
-  const long long before = integrator_.rhs_evaluations();
-  integrator_.Integrate(0.0, dpsi, steps, controls, flight, state.data(), switches.data(),
-                        recorder);
-  result_.rhs_evaluations += integrator_.rhs_evaluations() - before;
+  bool integrated = true;
+  if (production) {
+    const long long before = integrator_.rhs_evaluations();
+    integrated = integrator_.Integrate(0.0, dpsi, steps, controls, flight, state.data(),
+                                       switches.data(), recorder);
+    result_.rhs_evaluations += integrator_.rhs_evaluations() - before;
+  } else {
+    const long long before = jacobian_integrator_.rhs_evaluations();
+    jacobian_integrator_.Integrate(0.0, dpsi, steps, controls, flight, state.data(),
+                                   switches.data(), recorder);
+    result_.rhs_evaluations += jacobian_integrator_.rhs_evaluations() - before;
+  }
   ++result_.revolutions;
   if (record) {
     result_.stall_fraction =
@@ -298,7 +312,7 @@ Solver::Evaluation Solver::Revolution(const Eigen::VectorXd& z, double step_deg,
   e.residual(2 * na_ + 1) = e.balance.residuals[1];  // roll
   e.residual(2 * na_ + 2) = e.balance.residuals[3];  // vertical
   e.residual(2 * na_ + 3) = e.balance.residuals[4];  // longitudinal
-  e.finite = inflow_ok && e.residual.allFinite();
+  e.finite = inflow_ok && integrated && e.residual.allFinite();
   for (double v : state) {
     if (!std::isfinite(v)) e.finite = false;
   }
@@ -311,8 +325,9 @@ Solver::Evaluation Solver::Revolution(const Eigen::VectorXd& z, double step_deg,
   return e;
 }
 
-bool Solver::Jacobian(const Eigen::VectorXd& z, double step, Eigen::MatrixXd* jac) {
-  const Evaluation base = Revolution(z, step, false, false);
+bool Solver::Jacobian(const Eigen::VectorXd& z, double step, bool production,
+                      Eigen::MatrixXd* jac) {
+  const Evaluation base = Revolution(z, step, false, false, production);
   if (!base.finite) return false;
   jac->resize(nu_, nu_);
   for (int j = 0; j < nu_; ++j) {
@@ -320,7 +335,7 @@ bool Solver::Jacobian(const Eigen::VectorXd& z, double step, Eigen::MatrixXd* ja
     const double h = 1e-4 * std::max(1.0, std::abs(z(j)));
     Eigen::VectorXd zp = z;
     zp(j) += h;
-    const Evaluation e = Revolution(zp, step, false, false);
+    const Evaluation e = Revolution(zp, step, false, false, production);
     if (!e.finite) return false;
     jac->col(j) = (e.residual - base.residual) / h;
   }
@@ -342,11 +357,11 @@ ResponseTermination Solver::Stage(double tolerance_scale, Eigen::VectorXd* z, Ev
   // search needs the Jacobian of the residual it searches on, so it differences revolutions at
   // the production step (with the coarse one its Newton directions were not descent directions
   // at the standard level: the line search failed at 30× the tolerances).
-  const double jacobian_step = options_.trim_solver == TrimSolverMethod::kKinsolNewton
-                                   ? options_.azimuth_step_deg
-                                   : options_.jacobian_azimuth_step_deg;
-  system.jacobian = [&, jacobian_step](const Eigen::VectorXd& zz, Eigen::MatrixXd* j) {
-    return Jacobian(zz, jacobian_step, j);
+  const bool kinsol = options_.trim_solver == TrimSolverMethod::kKinsolNewton;
+  const double jacobian_step =
+      kinsol ? options_.azimuth_step_deg : options_.jacobian_azimuth_step_deg;
+  system.jacobian = [&, jacobian_step, kinsol](const Eigen::VectorXd& zz, Eigen::MatrixXd* j) {
+    return Jacobian(zz, jacobian_step, kinsol, j);
   };
   system.cancelled = [&] { return Cancelled(); };
   system.tolerance.resize(nu_);
@@ -862,6 +877,8 @@ bool ForwardFlightOptions::IsValid(std::string* why) const {
     m = fmt::format(
         "ForwardFlightOptions.record_azimuth_step_deg = {} must be a multiple of the step {}",
         record_azimuth_step_deg, azimuth_step_deg);
+  } else if (!integration.IsValid(&sub)) {
+    m = "ForwardFlightOptions.integration: " + sub;
   } else if (max_iterations < 1 || max_jacobians < 1 || initial_revolutions < 0) {
     m = "ForwardFlightOptions: max_iterations and max_jacobians must be >= 1, "
         "initial_revolutions >= 0";

@@ -19,6 +19,7 @@
 #include "engine/rotor/aeroelastic/aeroelastic_model.h"
 #include "engine/rotor/hub_loads/hub_loads.h"
 #include "engine/rotor/solvers/fixed_point.h"
+#include "engine/rotor/solvers/time_integration.h"
 #include "engine/rotor/solvers/trim_solver.h"
 #include "engine/rotor/trim/propulsive_trim.h"
 #include "engine/rotor/wake/rotor_wake.h"
@@ -82,7 +83,11 @@ struct WakeUpdateRecord {
 };
 
 struct ForwardFlightOptions {
-  double azimuth_step_deg = 1.0;  // RK4 step; 360 / step a multiple of Nb
+  // RK4 step, or CVODE's output step (loads, ONERA switches); 360 / step a multiple of Nb.
+  double azimuth_step_deg = 1.0;
+  // Integrator of the revolutions at azimuth_step_deg (time_integration.h); the Broyden
+  // Jacobian's revolutions at jacobian_azimuth_step_deg stay RK4 (KINSOL's use this one).
+  TimeIntegration integration;
   // Step of the revolutions that build the finite-difference Jacobian (Broyden corrects it).
   double jacobian_azimuth_step_deg = 5.0;
   ForwardInflow inflow = ForwardInflow::kDrees;

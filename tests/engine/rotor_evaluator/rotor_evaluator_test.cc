@@ -163,5 +163,27 @@ TEST(RotorEvaluator, TrimSolverIsPartOfTheFidelityOnlyAwayFromItsDefault) {
       << kinsol.Canonical();
 }
 
+// The time integrator (issue 12) likewise: CVODE and its tolerances name themselves, RK4 (the
+// default) leaves the canonical text as it was whatever the CVODE tolerances say, and an unknown
+// method is an input error.
+TEST(RotorEvaluator, TimeIntegratorIsPartOfTheFidelityOnlyAwayFromItsDefault) {
+  const std::string plain = ResolveRotorFidelity(Fidelity{"high", {}}).Canonical();
+  EXPECT_EQ(ResolveRotorFidelity(Fidelity{"high", {{"integrator", 0.0}, {"integrator_rtol", 1e-3}}})
+                .Canonical(),
+            plain);
+  EXPECT_EQ(plain.find("integrator="), std::string::npos) << plain;
+  const RotorFidelity cvode = ResolveRotorFidelity(Fidelity{
+      "high", {{"integrator", 1.0}, {"integrator_rtol", 1e-7}, {"integrator_atol", 1e-9}}});
+  EXPECT_EQ(cvode.flight.integration.method, rotor::TimeIntegratorMethod::kCvodeAdams);
+  EXPECT_NE(cvode.Canonical().find(",integrator=cvode_adams/"), std::string::npos)
+      << cvode.Canonical();
+  const RotorFidelity bdf = ResolveRotorFidelity(Fidelity{"high", {{"integrator", 2.0}}});
+  EXPECT_NE(bdf.Canonical(), cvode.Canonical());
+  EXPECT_THROW(ResolveRotorFidelity(Fidelity{"high", {{"integrator", 3.0}}}), InputError);
+  EXPECT_THROW(
+      ResolveRotorFidelity(Fidelity{"high", {{"integrator", 1.0}, {"integrator_rtol", 0.0}}}),
+      InputError);
+}
+
 }  // namespace
 }  // namespace rotorstudy::problem

@@ -16,3 +16,5 @@ rotorstudy_test(validation_baseline_noise SOURCES baseline_noise_test.cc
   LIBS rotorstudy_engine_problem LABELS slow)
 rotorstudy_test(validation_kinsol_trim_reference SOURCES kinsol_trim_reference_test.cc
   LIBS rotorstudy_engine_problem LABELS fast)
+rotorstudy_test(validation_cvode_forward_flight SOURCES cvode_forward_flight_test.cc
+  LIBS rotorstudy_engine_problem LABELS fast)
