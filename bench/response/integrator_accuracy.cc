@@ -66,6 +66,10 @@ int Revolution(const std::string& level, const std::string& cases) {
   const rotor::BladeAeroelasticModel& model = *state.model;
   const rotor::ForwardFlightResult& ff = state.forward_flight;
   const rotor::ForwardFlightStart& start = *ff.final_state;
+  if (start.inflow == nullptr) {
+    std::printf("revolution needs a level with the free wake (standard or high)\n");
+    return 2;
+  }
   const rotor::RotorParameters& rotor = evaluator.problem().configuration().rotor();
   std::printf("%s solution: %s; stall fraction %.4f, J_V %.6e\n", level.c_str(), ff.message.c_str(),
               ff.stall_fraction, ff.j_v);

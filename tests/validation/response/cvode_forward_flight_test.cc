@@ -20,8 +20,9 @@
 namespace rotorstudy::problem {
 namespace {
 
-// Of the largest of the six 4/rev loads, and of J_V. Measured: see the printout and
-// docs/performance.md "CVODE against RK4 at the high level".
+// Of the largest of the six 4/rev loads, and of J_V. Measured (configurations 1 / 2): RK4 at
+// 2.5° within 7.3e-5 / 1.0e-4 (loads) and 5.0e-5 / 7.8e-5 (J_V) of the reference; RK4 at 5° off by
+// 1.05e-3 / 1.29e-3 and 7.0e-4 / 9.8e-4 (14× and 13×: fourth order).
 constexpr double kLoadTolerance = 3e-4;
 constexpr double kJvTolerance = 3e-4;
 
