@@ -8,11 +8,12 @@
 // COMMON (default "wake_tolerance=0,wake_updates=3,trim_tolerance=1e-8,periodicity_tolerance=1e-9")
 // is applied to every case before its own settings: a fixed count of wake updates and tight trims,
 // so that the cases solve the same discrete problem and differ by their integrator alone.
-//   integrator_accuracy revolution LEVEL "rk4=STEP_DEG;adams=RTOL;bdf=RTOL;…"
+//   integrator_accuracy revolution LEVEL "rk4=STEP_DEG;adams=RTOL;bdf=RTOL;…" [ds]
 // One revolution of the converged LEVEL solution (production integrator and tolerances; its
 // periodic state, trim, ONERA switches and wake inflow) integrated again by each case with
 // the trim and inflow frozen: the integrator's own error on the loads of a revolution. Samples
-// every LEVEL step (RK4 coarser than that: every step); CVODE's atol = rtol / 100.
+// every LEVEL step (RK4 coarser than that: every step); CVODE's atol = rtol / 100. `ds`: the
+// dynamic-stall condition (µ = 0.35, level flight) instead of BVI.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -43,7 +44,7 @@ std::map<std::string, double> Parse(const std::string& text) {
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
-int Revolution(const std::string& level, const std::string& cases) {
+int Revolution(const std::string& level, const std::string& cases, bool ds) {
   using namespace rotorstudy;
   problem::RotorEvaluator evaluator(1, rotor::BaselineVariant::kTable9_1);
   problem::RotorEvaluationState state;
@@ -52,8 +53,8 @@ int Revolution(const std::string& level, const std::string& cases) {
   Fidelity fidelity;
   fidelity.level = level;
   state.fidelity = problem::ResolveRotorFidelity(fidelity);
-  state.flight = rotor::FlightCondition{0.15, 6.5 * kDeg};
-  state.condition_name = "bvi";
+  state.flight = ds ? rotor::FlightCondition{0.35, 0.0} : rotor::FlightCondition{0.15, 6.5 * kDeg};
+  state.condition_name = ds ? "ds" : "bvi";
   const problem::RotorDesignContext design = problem::BuildRotorDesignContext(
       evaluator.problem(), evaluator.problem().configuration().Baseline());
   for (auto stage : {problem::StructureStage, problem::HoverStabilityStage,
@@ -155,7 +156,9 @@ int Revolution(const std::string& level, const std::string& cases) {
 
 int main(int argc, char** argv) {
   using namespace rotorstudy;
-  if (argc >= 4 && std::string(argv[1]) == "revolution") return Revolution(argv[2], argv[3]);
+  if (argc >= 4 && std::string(argv[1]) == "revolution") {
+    return Revolution(argv[2], argv[3], argc > 4 && std::string(argv[4]) == "ds");
+  }
   if (argc < 3) {
     std::fprintf(stderr, "usage: integrator_accuracy LEVEL \"k=v,...;k=v,...\" [COMMON]\n");
     return 2;

@@ -150,6 +150,7 @@ class Solver {
   Eigen::VectorXd z_;
   Evaluation last_;
   ResponseTermination wake_failure_ = ResponseTermination::kConverged;
+  std::string integration_failure_;  // why CVODE stopped in the last revolution it failed
   double previous_residual_ = 1.0;
   // The trim's Jacobian, reused across wake updates.
   TrimJacobian trim_jac_;
@@ -283,8 +284,10 @@ Solver::Evaluation Solver::Revolution(const Eigen::VectorXd& z, double step_deg,
   bool integrated = true;
   if (production) {
     const long long before = integrator_.rhs_evaluations();
+    std::string why;
     integrated = integrator_.Integrate(0.0, dpsi, steps, controls, flight, state.data(),
-                                       switches.data(), recorder);
+                                       switches.data(), recorder, &why);
+    if (!integrated) integration_failure_ = why;
     result_.rhs_evaluations += integrator_.rhs_evaluations() - before;
   } else {
     const long long before = jacobian_integrator_.rhs_evaluations();
@@ -814,6 +817,7 @@ ForwardFlightResult Solver::Complete(ResponseTermination t, const std::string& s
     case ResponseTermination::kNonFinite:
       result_.message = fmt::format("non-finite response or inflow ({}) after {} iterations", stage,
                                     result_.iterations);
+      if (!integration_failure_.empty()) result_.message += "; " + integration_failure_;
       break;
     case ResponseTermination::kCancelled:
       result_.message = "cancelled";
