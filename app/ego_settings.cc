@@ -6,6 +6,7 @@
 #include <set>
 
 #include "engine/core/errors.h"
+#include "engine/core/option_check.h"
 #include "engine/core/version.h"
 
 namespace rotorstudy::app {
@@ -102,14 +103,20 @@ EgoRunSettings ResolveEgoRunSettings(const store::StudyRecord& study,
   if (o.w_schedule) s.spec.w_schedule = *o.w_schedule;
   if (o.weight) s.spec.weight = *o.weight;
   if (o.wall_time_s) s.spec.wall_time_s = *o.wall_time_s;
-  if (s.spec.batch < 1) throw UsageError("--batch must be at least 1");
+  if (s.spec.batch < 1)
+    throw UsageError(FlagMessage("--batch", OptionValue(s.spec.batch), "is not >= 1"));
   if (s.spec.variant != "weif" && s.spec.variant != "ei" && s.spec.variant != "ga-updating") {
-    throw UsageError(fmt::format("--variant '{}' is not weif, ei or ga-updating", s.spec.variant));
+    throw UsageError(
+        FlagMessage("--variant", OptionValue(s.spec.variant), "is not weif, ei or ga-updating"));
   }
   for (double w : s.spec.w_schedule) {
-    if (!(w >= 0.0 && w <= 1.0)) throw UsageError("--w-schedule weights are in [0, 1]");
+    if (!(w >= 0.0 && w <= 1.0)) {
+      throw UsageError(FlagMessage("--w-schedule", OptionValue(w), "is not a weight in [0, 1]"));
+    }
   }
-  if (!(s.spec.weight >= 0.0 && s.spec.weight <= 1.0)) throw UsageError("--weight is in [0, 1]");
+  if (!(s.spec.weight >= 0.0 && s.spec.weight <= 1.0)) {
+    throw UsageError(FlagMessage("--weight", OptionValue(s.spec.weight), "is not in [0, 1]"));
+  }
 
   const std::vector<std::string> objectives = study.Objectives();
   if (objectives.empty()) {

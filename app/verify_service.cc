@@ -11,6 +11,7 @@
 #include "app/study_support.h"
 #include "app/worker_loop.h"
 #include "engine/core/errors.h"
+#include "engine/core/option_check.h"
 #include "engine/sbo/pareto/pareto.h"
 #include "store/evaluation_lookup.h"
 #include "store/fit_store.h"
@@ -194,8 +195,8 @@ store::StudyRecord Companion(store::Connection& db, const store::StudyRecord& st
 
 VerifyReport RunVerify(const VerifyRequest& request) {
   if (request.best < 1 || request.best > kMaxBest) {
-    throw UsageError(
-        fmt::format("VerifyRequest.best = {}: must be in [1, {}]", request.best, kMaxBest));
+    throw UsageError(OptionMessage("VerifyRequest.best", OptionValue(request.best),
+                                   fmt::format("must be in [1, {}]", kMaxBest)));
   }
   VerifyReport report;
   std::vector<DesignVector> designs;

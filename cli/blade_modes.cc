@@ -16,6 +16,7 @@
 #include "cli/sweep_option.h"
 #include "cli/table_output.h"
 #include "engine/core/errors.h"
+#include "engine/core/option_check.h"
 #include "engine/problem/rotor/structure_evaluator.h"
 #include "engine/problem/spec/study_spec.h"
 #include "engine/rotor/structure/blade_table.h"
@@ -25,8 +26,6 @@ namespace rotorstudy::cli {
 namespace {
 
 constexpr const char* kDefaultSweep = "0:500:25";
-
-std::string Number(double v) { return std::isfinite(v) ? FormatExact(v) : "null"; }
 
 double RpmToRadPerS(double rpm) { return rpm * 2.0 * std::numbers::pi / 60.0; }
 
@@ -170,10 +169,9 @@ RpmRange ParseRpmRange(const std::string& text) {
   const std::vector<double> v = ParseColonNumbers("rpm", text, "start:stop:step");
   if (v.size() != 3 || !(v[0] >= 0.0) || !(v[1] >= v[0]) || !(v[1] <= 20000.0) || !(v[2] > 0.0) ||
       (v[1] - v[0]) / v[2] > 10000.0) {
-    throw UsageError(fmt::format(
-        "--rpm '{}' must be start:stop:step with 0 <= start <= stop <= 20000, step > 0, at most "
-        "10000 steps",
-        text));
+    throw UsageError(FlagMessage("--rpm", OptionValue(text),
+                                 "is not start:stop:step with 0 <= start <= stop <= 20000, step > "
+                                 "0, at most 10000 steps"));
   }
   return {v[0], v[1], v[2]};
 }
@@ -219,7 +217,7 @@ int RunBladeModes(const BladeModesArgs& args, std::ostream& out) {
   }
   if (!nominal.ok) {
     if (args.json) {
-      out << "{\"status\": \"failed\", \"reason\": " << JsonString(nominal.message) << "}\n";
+      out << DumpJson({{"status", "failed"}, {"reason", nominal.message}}) << "\n";
     } else {
       out << "blade modes: the blade cannot be analysed: " << nominal.message << "\n";
     }
@@ -254,59 +252,59 @@ int RunBladeModes(const BladeModesArgs& args, std::ostream& out) {
   const std::vector<std::string> names(kNames, kNames + 8);
 
   if (args.json) {
-    out << "{\"status\": \"ok\", \"source\": " << JsonString(table_mode ? "blade_table" : "design");
+    const auto number = [](double v) { return JsonCell(RealCell(v)); };
+    nlohmann::ordered_json doc = {{"status", "ok"},
+                                  {"source", table_mode ? "blade_table" : "design"}};
     if (table_mode) {
-      out << ", \"blade_table\": " << JsonString(args.blade_table_path);
+      doc["blade_table"] = args.blade_table_path;
     } else {
-      out << ", \"configuration\": " << spec.configuration << ", \"design\": {";
+      doc["configuration"] = spec.configuration;
+      nlohmann::ordered_json design = nlohmann::ordered_json::object();
       const auto& vars = problem.configuration().space().variables();
-      for (std::size_t i = 0; i < x.size(); ++i) {
-        out << (i ? ", " : "") << JsonString(vars[i].name) << ": " << Number(x[i]);
-      }
-      out << "}";
+      for (std::size_t i = 0; i < x.size(); ++i) design[vars[i].name] = number(x[i]);
+      doc["design"] = design;
     }
-    out << ", \"variant\": " << JsonString(std::string(rotor::ToString(spec.variant)))
-        << ", \"rotor_speed_rpm\": " << Number(nominal_rpm);
+    doc["variant"] = std::string(rotor::ToString(spec.variant));
+    doc["rotor_speed_rpm"] = number(nominal_rpm);
     if (table_mode) {
       for (int k = 0; k < 8; ++k) {
-        out << ", \"omega_" << kNames[k] << "\": " << Number(retained[k].mode->per_rev);
+        doc[std::string("omega_") + kNames[k]] = number(retained[k].mode->per_rev);
       }
       for (int k = 0; k < 8; ++k) {
-        out << ", \"freq_" << kNames[k] << "_hz\": " << Number(retained[k].mode->frequency_hz);
+        doc[std::string("freq_") + kNames[k] + "_hz"] = number(retained[k].mode->frequency_hz);
       }
-      out << ", \"blade_mass_kg\": " << Number(nominal.blade_mass_kg)
-          << ", \"ip_kgm2\": " << Number(rotor.num_blades * nominal.polar_moment_kgm2);
+      doc["blade_mass_kg"] = number(nominal.blade_mass_kg);
+      doc["ip_kgm2"] = number(rotor.num_blades * nominal.polar_moment_kgm2);
     } else {
-      for (const auto& [name, value] : outputs.Named())
-        out << ", " << JsonString(name) << ": " << Number(value);
+      for (const auto& [name, value] : outputs.Named()) doc[name] = number(value);
     }
-    out << ", \"modes\": [";
+    nlohmann::ordered_json modes = nlohmann::ordered_json::array();
     for (int k = 0; k < 8; ++k) {
       const rotor::Mode& m = *retained[k].mode;
-      out << (k ? ", " : "") << "{\"name\": " << JsonString(m.Name())
-          << ", \"type\": " << JsonString(std::string(rotor::ToString(m.type)))
-          << ", \"frequency_hz\": " << Number(m.frequency_hz)
-          << ", \"per_rev\": " << Number(m.per_rev)
-          << ", \"energy_fractions\": {\"flap\": " << Number(m.energy_fractions[0])
-          << ", \"lag\": " << Number(m.energy_fractions[1])
-          << ", \"torsion\": " << Number(m.energy_fractions[2])
-          << ", \"axial\": " << Number(m.energy_fractions[3]) << "}}";
+      modes.push_back({{"name", m.Name()},
+                       {"type", std::string(rotor::ToString(m.type))},
+                       {"frequency_hz", number(m.frequency_hz)},
+                       {"per_rev", number(m.per_rev)},
+                       {"energy_fractions",
+                        {{"flap", number(m.energy_fractions[0])},
+                         {"lag", number(m.energy_fractions[1])},
+                         {"torsion", number(m.energy_fractions[2])},
+                         {"axial", number(m.energy_fractions[3])}}}});
     }
-    out << "]";
+    doc["modes"] = modes;
     if (!rpm.empty()) {
-      out << ", \"sweep\": [";
+      nlohmann::ordered_json sweep = nlohmann::ordered_json::array();
       for (std::size_t i = 0; i < rpm.size(); ++i) {
-        out << (i ? ", " : "") << "{\"rotor_speed_rpm\": " << Number(rpm[i]);
+        nlohmann::ordered_json point = {{"rotor_speed_rpm", number(rpm[i])}};
         for (int k = 0; k < 8; ++k) {
-          out << ", \"freq_" << kNames[k] << "_hz\": " << Number(sweep_hz[i][k]);
+          point[std::string("freq_") + kNames[k] + "_hz"] = number(sweep_hz[i][k]);
         }
-        out << "}";
+        sweep.push_back(point);
       }
-      out << "]";
+      doc["sweep"] = sweep;
     }
-    out << ", \"notes\": [";
-    for (std::size_t i = 0; i < notes.size(); ++i) out << (i ? ", " : "") << JsonString(notes[i]);
-    out << "]}\n";
+    doc["notes"] = notes;
+    out << DumpJson(doc) << "\n";
   } else {
     if (table_mode) {
       out << fmt::format(

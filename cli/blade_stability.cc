@@ -13,6 +13,7 @@
 #include "cli/sweep_option.h"
 #include "cli/table_output.h"
 #include "engine/core/errors.h"
+#include "engine/core/option_check.h"
 #include "engine/problem/rotor/rotor_models.h"
 #include "engine/problem/rotor/structure_evaluator.h"
 #include "engine/problem/spec/study_spec.h"
@@ -24,16 +25,13 @@ namespace {
 
 constexpr const char* kDefaultSweep = "0.01:0.10:0.01";
 
-std::string Number(double v) { return std::isfinite(v) ? FormatExact(v) : "null"; }
-
 std::vector<double> ParseSweep(const std::string& text) {
   const std::vector<double> v = ParseColonNumbers("ct", text, "start:stop:step in C_T/sigma");
   if (v.size() != 3 || !(v[0] >= 0.0) || !(v[1] >= v[0]) || !(v[2] > 0.0) || v[1] > 0.5 ||
       (v[1] - v[0]) / v[2] > 200.0) {
-    throw UsageError(fmt::format(
-        "--ct '{}' must be start:stop:step in C_T/sigma with 0 <= start <= stop <= 0.5, step > 0, "
-        "at most 200 steps",
-        text));
+    throw UsageError(FlagMessage("--ct", OptionValue(text),
+                                 "is not start:stop:step in C_T/sigma with 0 <= start <= stop <= "
+                                 "0.5, step > 0, at most 200 steps"));
   }
   std::vector<double> out;
   for (int i = 0;; ++i) {
@@ -105,7 +103,7 @@ int RunBladeStability(const BladeStabilityArgs& args, std::ostream& out) {
   if (args.spec_path.empty()) throw UsageError("blade stability needs --spec FILE");
   if (!(args.thrust_coefficient >= 0.0 && args.thrust_coefficient < 0.05)) {
     throw UsageError(
-        fmt::format("--thrust {} must be in [0, 0.05) (C_T)", args.thrust_coefficient));
+        FlagMessage("--thrust", OptionValue(args.thrust_coefficient), "is not in [0, 0.05) (C_T)"));
   }
   std::string sweep_text = args.ct;
   if (sweep_text.empty() && !args.plot_path.empty()) sweep_text = kDefaultSweep;
@@ -124,7 +122,7 @@ int RunBladeStability(const BladeStabilityArgs& args, std::ostream& out) {
   const rotor::BladeAnalysis blade = problem.Analyze(x, rotor.OmegaRadPerS());
   if (!blade.ok) {
     if (args.json) {
-      out << "{\"status\": \"failed\", \"reason\": " << JsonString(blade.message) << "}\n";
+      out << DumpJson({{"status", "failed"}, {"reason", blade.message}}) << "\n";
     } else {
       out << "blade stability: the blade cannot be analysed: " << blade.message << "\n";
     }
@@ -151,54 +149,54 @@ int RunBladeStability(const BladeStabilityArgs& args, std::ostream& out) {
   }
   const bool ok = rfa.ok();
 
-  auto mode_json = [](const rotor::HoverStabilitySummary& s) {
-    std::string j = "{";
+  const auto number = [](double v) { return JsonCell(RealCell(v)); };
+  auto mode_json = [&](const rotor::HoverStabilitySummary& s) {
+    nlohmann::ordered_json j = nlohmann::ordered_json::object();
     for (int k = 0; k < 8; ++k) {
       const rotor::StabilityMode* m = s.Find(kModes[k]);
       if (m == nullptr) continue;
-      j += fmt::format("{}{}: [{}, {}]", j.size() > 1 ? ", " : "", JsonString(kModes[k]),
-                       Number(m->eigenvalue.real()), Number(m->eigenvalue.imag()));
+      j[kModes[k]] = {number(m->eigenvalue.real()), number(m->eigenvalue.imag())};
     }
-    return j + "}";
+    return j;
   };
   if (args.json) {
-    out << "{\"status\": " << JsonString(ok ? "ok" : "failed");
-    if (!ok) out << ", \"reason\": " << JsonString(rfa.message);
-    out << ", \"configuration\": " << study.configuration
-        << ", \"variant\": " << JsonString(std::string(rotor::ToString(variant)))
-        << ", \"design\": " << JsonString(args.design)
-        << ", \"thrust_coefficient\": " << Number(args.thrust_coefficient)
-        << ", \"ct_over_sigma\": " << Number(args.thrust_coefficient / sigma)
-        << ", \"collective_deg\": "
-        << Number(rfa.equilibrium.collective_rad * 180.0 / std::numbers::pi)
-        << ", \"inflow_ratio\": " << Number(rfa.equilibrium.inflow_ratio)
-        << ", \"stability_margin\": " << Number(ok ? rfa.stability_margin : NAN)
-        << ", \"critical_mode\": " << JsonString(rfa.critical_mode)
-        << ", \"stability_margin_quasi_steady\": " << Number(qs.ok() ? qs.stability_margin : NAN)
-        << ", \"modes\": [";
+    nlohmann::ordered_json doc = {{"status", ok ? "ok" : "failed"}};
+    if (!ok) doc["reason"] = rfa.message;
+    doc["configuration"] = study.configuration;
+    doc["variant"] = std::string(rotor::ToString(variant));
+    doc["design"] = args.design;
+    doc["thrust_coefficient"] = number(args.thrust_coefficient);
+    doc["ct_over_sigma"] = number(args.thrust_coefficient / sigma);
+    doc["collective_deg"] = number(rfa.equilibrium.collective_rad * 180.0 / std::numbers::pi);
+    doc["inflow_ratio"] = number(rfa.equilibrium.inflow_ratio);
+    doc["stability_margin"] = number(ok ? rfa.stability_margin : NAN);
+    doc["critical_mode"] = rfa.critical_mode;
+    doc["stability_margin_quasi_steady"] = number(qs.ok() ? qs.stability_margin : NAN);
+    nlohmann::ordered_json modes = nlohmann::ordered_json::array();
     for (int k = 0; k < 8; ++k) {
       const rotor::StabilityMode* m = rfa.Find(kModes[k]);
       const rotor::StabilityMode* q = qs.Find(kModes[k]);
       if (m == nullptr) continue;
-      out << (k ? ", " : "") << "{\"name\": " << JsonString(kModes[k])
-          << ", \"re\": " << Number(m->eigenvalue.real())
-          << ", \"im\": " << Number(m->eigenvalue.imag()) << ", \"margin\": " << Number(m->margin)
-          << ", \"participation\": " << Number(m->participation)
-          << ", \"re_quasi_steady\": " << Number(q != nullptr ? q->eigenvalue.real() : NAN)
-          << ", \"im_quasi_steady\": " << Number(q != nullptr ? q->eigenvalue.imag() : NAN) << "}";
+      modes.push_back({{"name", kModes[k]},
+                       {"re", number(m->eigenvalue.real())},
+                       {"im", number(m->eigenvalue.imag())},
+                       {"margin", number(m->margin)},
+                       {"participation", number(m->participation)},
+                       {"re_quasi_steady", number(q != nullptr ? q->eigenvalue.real() : NAN)},
+                       {"im_quasi_steady", number(q != nullptr ? q->eigenvalue.imag() : NAN)}});
     }
-    out << "]";
+    doc["modes"] = modes;
     if (!sweep.empty()) {
-      out << ", \"root_locus\": [";
+      nlohmann::ordered_json locus = nlohmann::ordered_json::array();
       for (std::size_t i = 0; i < sweep.size(); ++i) {
-        out << (i ? ", " : "") << "{\"ct_over_sigma\": " << Number(sweep[i])
-            << ", \"status\": " << JsonString(locus_rfa[i].summary.ok() ? "ok" : "failed")
-            << ", \"rfa\": " << mode_json(locus_rfa[i].summary)
-            << ", \"quasi_steady\": " << mode_json(locus_qs[i].summary) << "}";
+        locus.push_back({{"ct_over_sigma", number(sweep[i])},
+                         {"status", locus_rfa[i].summary.ok() ? "ok" : "failed"},
+                         {"rfa", mode_json(locus_rfa[i].summary)},
+                         {"quasi_steady", mode_json(locus_qs[i].summary)}});
       }
-      out << "]";
+      doc["root_locus"] = locus;
     }
-    out << "}\n";
+    out << DumpJson(doc) << "\n";
   } else {
     out << fmt::format(
         "blade stability: configuration {}, variant {}, design {}, hover C_T = {:g} (C_T/sigma "

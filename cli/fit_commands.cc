@@ -13,13 +13,16 @@
 #include "cli/option_range.h"
 #include "cli/table_output.h"
 #include "engine/core/errors.h"
+#include "engine/core/option_check.h"
 #include "engine/sbo/surrogates/surrogate.h"
 
 namespace rotorstudy::cli {
 namespace {
 
-std::string Percent(double fraction) {
-  return std::isfinite(fraction) ? fmt::format("{:.3g} %", 100.0 * fraction) : "n/a";
+// Error measures are fractions of the normalizer ȳ here as in `fits`, the store and JSON
+// (docs/cli.md, "Fractions and percentages").
+std::string Fraction(double fraction) {
+  return std::isfinite(fraction) ? fmt::format("{:.3g}", fraction) : "n/a";
 }
 
 store::Cell OptionalReal(double x) { return std::isfinite(x) ? RealCell(x) : NullCell(); }
@@ -29,8 +32,6 @@ store::Cell OptionalReal(const std::optional<double>& x) {
 store::Cell OptionalInt(const std::optional<std::int64_t>& x) {
   return x ? IntCell(*x) : NullCell();
 }
-
-std::string JsonReal(double x) { return std::isfinite(x) ? FormatExact(x) : "null"; }
 
 struct FitArgs {
   std::string study;
@@ -87,10 +88,10 @@ void PrintFit(const store::StudyRecord& study, const store::FitRecord& f,
   }
   if (f.loo.count > 0) {
     std::cout << fmt::format(
-        "  leave-one-out ({} hyperparameters): mean {}, max {}, min {}; RMSE {:.4g}, R² "
-        "{:.4g} (relative to {:.4g})\n",
-        ToString(f.loo_mode.value_or(sbo::LooMode::kFixedHyperparameters)), Percent(f.loo.average),
-        Percent(f.loo.maximum), Percent(f.loo.minimum), f.loo.rmse, f.loo.r_squared,
+        "  leave-one-out ({} hyperparameters): mean {}, max {}, min {} (fractions of ȳ); RMSE "
+        "{:.4g}, R² {:.4g} (ȳ = {:.4g})\n",
+        ToString(f.loo_mode.value_or(sbo::LooMode::kFixedHyperparameters)), Fraction(f.loo.average),
+        Fraction(f.loo.maximum), Fraction(f.loo.minimum), f.loo.rmse, f.loo.r_squared,
         f.error_normalizer);
   } else {
     std::cout << "  leave-one-out: undefined (as many points as the model has terms)\n";
@@ -98,8 +99,8 @@ void PrintFit(const store::StudyRecord& study, const store::FitRecord& f,
   if (f.test.count > 0) {
     std::cout << fmt::format(
         "  test sample {} ({} evaluations): mean {}, max {}, min {}; RMSE {:.4g}, R² {:.4g}\n",
-        f.test_sample_id.value_or(0), f.test.count, Percent(f.test.average),
-        Percent(f.test.maximum), Percent(f.test.minimum), f.test.rmse, f.test.r_squared);
+        f.test_sample_id.value_or(0), f.test.count, Fraction(f.test.average),
+        Fraction(f.test.maximum), Fraction(f.test.minimum), f.test.rmse, f.test.r_squared);
   }
   if (counts && counts->failed + counts->pending + counts->missing > 0) {
     std::cout << fmt::format(
@@ -109,26 +110,32 @@ void PrintFit(const store::StudyRecord& study, const store::FitRecord& f,
 }
 
 void PrintFitJson(const store::FitRecord& f, const store::ResponseData* counts) {
-  std::string components;
-  for (auto id : f.component_fit_ids) {
-    components += (components.empty() ? "" : ", ") + std::to_string(id);
-  }
-  std::cout << fmt::format(
-      "{{\"id\": {}, \"ordinal\": {}, \"kind\": {}, \"response\": {}, \"surrogate\": {}, "
-      "\"condition\": {}, \"n_train\": {}, \"n_inputs\": {}, \"seed\": {}, \"termination\": {}, "
-      "\"fit_time_s\": {}, \"error_normalizer\": {}, \"loo\": {}, \"test_sample_id\": {}, "
-      "\"test\": {}, \"parent_fit_id\": {}, \"components\": [{}]",
-      f.id, f.ordinal, JsonString(ToString(f.kind)), JsonString(f.response),
-      JsonString(f.surrogate), JsonString(f.condition), f.n_train, f.inputs.size(), f.seed,
-      JsonString(f.termination), f.fit_time_s ? JsonReal(*f.fit_time_s) : "null",
-      JsonReal(f.error_normalizer), ErrorsJson(f.loo),
-      f.test_sample_id ? std::to_string(*f.test_sample_id) : "null", ErrorsJson(f.test),
-      f.parent_fit_id ? std::to_string(*f.parent_fit_id) : "null", components);
+  const auto optional_id = [](const std::optional<std::int64_t>& id) {
+    return id ? nlohmann::ordered_json(*id) : nlohmann::ordered_json(nullptr);
+  };
+  nlohmann::ordered_json out = {{"id", f.id},
+                                {"ordinal", f.ordinal},
+                                {"kind", ToString(f.kind)},
+                                {"response", f.response},
+                                {"surrogate", f.surrogate},
+                                {"condition", f.condition},
+                                {"n_train", f.n_train},
+                                {"n_inputs", f.inputs.size()},
+                                {"seed", f.seed},
+                                {"termination", f.termination},
+                                {"fit_time_s", f.fit_time_s ? JsonCell(RealCell(*f.fit_time_s))
+                                                            : nlohmann::ordered_json(nullptr)},
+                                {"error_normalizer", JsonCell(RealCell(f.error_normalizer))},
+                                {"loo", ErrorsJson(f.loo)},
+                                {"test_sample_id", optional_id(f.test_sample_id)},
+                                {"test", ErrorsJson(f.test)},
+                                {"parent_fit_id", optional_id(f.parent_fit_id)},
+                                {"components", f.component_fit_ids}};
   if (counts) {
-    std::cout << fmt::format(", \"excluded\": {{\"failed\": {}, \"pending\": {}, \"missing\": {}}}",
-                             counts->failed, counts->pending, counts->missing);
+    out["excluded"] = {
+        {"failed", counts->failed}, {"pending", counts->pending}, {"missing", counts->missing}};
   }
-  std::cout << "}\n";
+  std::cout << DumpJson(out) << "\n";
 }
 
 void RunFit(const GlobalOptions& options, const FitArgs& args) {
@@ -150,10 +157,11 @@ void RunFit(const GlobalOptions& options, const FitArgs& args) {
   try {
     loo_mode = sbo::ParseLooMode(args.loo);
   } catch (const InputError&) {
-    throw UsageError(fmt::format("--loo '{}' must be fixed or refit", args.loo));
+    throw UsageError(FlagMessage("--loo", OptionValue(args.loo), "is not fixed or refit"));
   }
   if (args.normalizer && !(*args.normalizer > 0.0 && std::isfinite(*args.normalizer))) {
-    throw UsageError("--normalizer must be a positive number");
+    throw UsageError(
+        FlagMessage("--normalizer", OptionValue(*args.normalizer), "is not a finite number > 0"));
   }
   app::FitRequest request;
   request.study = args.study;

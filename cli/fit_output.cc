@@ -9,12 +9,6 @@
 #include "engine/core/design_space.h"
 
 namespace rotorstudy::cli {
-namespace {
-
-std::string JsonNumber(double x) { return std::isfinite(x) ? FormatExact(x) : "null"; }
-
-}  // namespace
-
 void WritePointsCsv(std::ostream& out, const app::PointsTable& table) {
   WriteCsvHeader(out, table.columns);
   for (const auto& row : table.rows) {
@@ -24,14 +18,18 @@ void WritePointsCsv(std::ostream& out, const app::PointsTable& table) {
   }
 }
 
-std::string ErrorsJson(const sbo::ErrorMeasures& e) {
-  if (e.count == 0) return "null";
-  return fmt::format(
-      "{{\"count\": {}, \"normalizer\": {}, \"mean_error\": {}, \"max_error\": {}, \"min_error\": "
-      "{}, \"rmse\": {}, \"mae\": {}, \"max_abs\": {}, \"r2\": {}}}",
-      e.count, JsonNumber(e.normalizer), JsonNumber(e.average), JsonNumber(e.maximum),
-      JsonNumber(e.minimum), JsonNumber(e.rmse), JsonNumber(e.mae), JsonNumber(e.max_abs),
-      JsonNumber(e.r_squared));
+nlohmann::ordered_json ErrorsJson(const sbo::ErrorMeasures& e) {
+  if (e.count == 0) return nullptr;
+  const auto number = [](double x) { return JsonCell(RealCell(x)); };
+  return {{"count", e.count},
+          {"normalizer", number(e.normalizer)},
+          {"mean_error", number(e.average)},
+          {"max_error", number(e.maximum)},
+          {"min_error", number(e.minimum)},
+          {"rmse", number(e.rmse)},
+          {"mae", number(e.mae)},
+          {"max_abs", number(e.max_abs)},
+          {"r2", number(e.r_squared)}};
 }
 
 }  // namespace rotorstudy::cli

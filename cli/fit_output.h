@@ -2,6 +2,7 @@
 // measures as JSON.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <ostream>
 #include <string>
 
@@ -13,6 +14,6 @@ namespace rotorstudy::cli {
 void WritePointsCsv(std::ostream& out, const app::PointsTable& table);
 
 // Error measures as a JSON object (NaN as null).
-std::string ErrorsJson(const sbo::ErrorMeasures& e);
+nlohmann::ordered_json ErrorsJson(const sbo::ErrorMeasures& e);
 
 }  // namespace rotorstudy::cli

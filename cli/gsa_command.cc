@@ -12,12 +12,12 @@
 #include "cli/option_range.h"
 #include "cli/table_output.h"
 #include "engine/core/errors.h"
+#include "engine/core/option_check.h"
 #include "engine/sbo/gsa/sensitivity.h"
 
 namespace rotorstudy::cli {
 namespace {
 
-std::string JsonReal(double x) { return std::isfinite(x) ? FormatExact(x) : "null"; }
 store::Cell OptionalReal(double x) { return std::isfinite(x) ? RealCell(x) : NullCell(); }
 
 struct GsaArgs {
@@ -35,13 +35,15 @@ struct GsaArgs {
 
 void RunGsa(const GlobalOptions& options, const GsaArgs& args) {
   if (args.eliminate && !(*args.eliminate > 0.0 && *args.eliminate < 1.0)) {
-    throw UsageError("--eliminate T needs 0 < T < 1 (the seed eliminates below 0.03)");
+    throw UsageError(FlagMessage("--eliminate", OptionValue(*args.eliminate),
+                                 "is not in (0, 1) (the seed eliminates below 0.03)"));
   }
   if (args.fix_at != "optimum" && args.fix_at != "center") {
-    throw UsageError(fmt::format("--fix-at '{}' must be optimum or center", args.fix_at));
+    throw UsageError(FlagMessage("--fix-at", OptionValue(args.fix_at), "is not optimum or center"));
   }
   if (args.sequence != "sobol" && args.sequence != "random") {
-    throw UsageError(fmt::format("--sequence '{}' must be sobol or random", args.sequence));
+    throw UsageError(
+        FlagMessage("--sequence", OptionValue(args.sequence), "is not sobol or random"));
   }
   sbo::SobolOptions sobol;
   sobol.base_samples = args.samples;
@@ -68,41 +70,46 @@ void RunGsa(const GlobalOptions& options, const GsaArgs& args) {
   const std::vector<std::string>& eliminated_names = out.eliminated;
 
   if (args.json) {
-    std::cout << fmt::format(
-        "{{\"sensitivity_run_id\": {}, \"fit_id\": {}, \"response\": {}, \"samples\": {}, "
-        "\"evaluations\": {}, \"seed\": {}, \"mean\": {}, \"variance\": {}, \"confidence_level\": "
-        "{}, \"variables\": [",
-        out.run_id, fit.id, JsonString(fit.response), args.samples, out.evaluations, out.seed,
-        JsonReal(out.mean), JsonReal(out.variance), JsonReal(args.confidence));
-    for (std::size_t k = 0; k < out.indices.size(); ++k) {
-      const auto& r = out.indices[k];
-      std::cout << fmt::format(
-          "{}\n  {{\"name\": {}, \"first\": {}, \"first_low\": {}, \"first_high\": {}, "
-          "\"total\": {}, \"total_low\": {}, \"total_high\": {}, \"kept\": {}}}",
-          k ? "," : "", JsonString(r.variable), JsonReal(r.first), JsonReal(r.first_low),
-          JsonReal(r.first_high), JsonReal(r.total), JsonReal(r.total_low), JsonReal(r.total_high),
-          r.kept ? (*r.kept ? "true" : "false") : "null");
+    const auto number = [](double x) { return JsonCell(RealCell(x)); };
+    nlohmann::ordered_json variables = nlohmann::ordered_json::array();
+    for (const auto& r : out.indices) {
+      variables.push_back(
+          {{"name", r.variable},
+           {"first", number(r.first)},
+           {"first_low", number(r.first_low)},
+           {"first_high", number(r.first_high)},
+           {"total", number(r.total)},
+           {"total_low", number(r.total_low)},
+           {"total_high", number(r.total_high)},
+           {"kept", r.kept ? nlohmann::ordered_json(*r.kept) : nlohmann::ordered_json(nullptr)}});
     }
-    std::cout << "\n]";
+    nlohmann::ordered_json document = {{"sensitivity_run_id", out.run_id},
+                                       {"fit_id", fit.id},
+                                       {"response", fit.response},
+                                       {"samples", args.samples},
+                                       {"evaluations", out.evaluations},
+                                       {"seed", out.seed},
+                                       {"mean", number(out.mean)},
+                                       {"variance", number(out.variance)},
+                                       {"confidence_level", number(args.confidence)},
+                                       {"variables", variables}};
     if (out.selected) {
-      std::string fixed_json;
+      nlohmann::ordered_json fixed = nlohmann::ordered_json::object();
       if (reduced_fit) {
-        for (const auto& [name, value] : reduced_fit->fixed_variables) {
-          fixed_json += fmt::format("{}{}: {}", fixed_json.empty() ? "" : ", ", JsonString(name),
-                                    JsonReal(value));
-        }
+        for (const auto& [name, value] : reduced_fit->fixed_variables) fixed[name] = number(value);
       }
-      std::cout << fmt::format(
-          ", \"threshold\": {}, \"kept\": {}, \"eliminated\": {}, \"reduced_fit_id\": {}, "
-          "\"fixed_variables\": {{{}}}, \"ratios\": {{\"loo_mean\": {}, \"loo_max\": {}, "
-          "\"test_mean\": {}, \"test_max\": {}}}",
-          JsonReal(*args.eliminate), nlohmann::json(kept_names).dump(),
-          nlohmann::json(eliminated_names).dump(),
-          reduced_fit ? std::to_string(reduced_fit->id) : "null", fixed_json,
-          JsonReal(loo_ratio.average), JsonReal(loo_ratio.maximum), JsonReal(test_ratio.average),
-          JsonReal(test_ratio.maximum));
+      document["threshold"] = number(*args.eliminate);
+      document["kept"] = kept_names;
+      document["eliminated"] = eliminated_names;
+      document["reduced_fit_id"] =
+          reduced_fit ? nlohmann::ordered_json(reduced_fit->id) : nlohmann::ordered_json(nullptr);
+      document["fixed_variables"] = fixed;
+      document["ratios"] = {{"loo_mean", number(loo_ratio.average)},
+                            {"loo_max", number(loo_ratio.maximum)},
+                            {"test_mean", number(test_ratio.average)},
+                            {"test_max", number(test_ratio.maximum)}};
     }
-    std::cout << "}\n";
+    std::cout << DumpJson(document) << "\n";
     return;
   }
 

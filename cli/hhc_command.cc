@@ -17,6 +17,7 @@
 #include "cli/spec_design.h"
 #include "cli/table_output.h"
 #include "engine/core/errors.h"
+#include "engine/core/option_check.h"
 #include "engine/problem/evaluator_factory.h"
 
 namespace rotorstudy::cli {
@@ -79,7 +80,21 @@ void Run(GlobalOptions& options, const HhcRunArgs& args) {
   if (args.updates >= 0) active.updates = args.updates;
   if (!args.condition.empty()) active.conditions.clear();  // the run is at the named condition
   std::string why;
-  if (!active.IsValid(&why)) throw UsageError(why);
+  if (!active.IsValid(&why)) {
+    // A flag's value is told as the flag (docs/cli.md, "Error messages"); the spec's own
+    // [active] keys were checked when it was read.
+    for (const auto& [field, flag] :
+         {std::pair{"control", "--control"}, std::pair{"w_alpha", "--w-alpha"},
+          std::pair{"updates", "--updates"}}) {
+      const std::string prefix = std::string("RotorActiveSettings.") + field + " = ";
+      const auto colon = why.find(": ", prefix.size());
+      if (why.rfind(prefix, 0) == 0 && colon != std::string::npos) {
+        throw UsageError(FlagMessage(flag, why.substr(prefix.size(), colon - prefix.size()),
+                                     why.substr(colon + 2)));
+      }
+    }
+    throw UsageError(why);
+  }
   problem::ResolvedStudy study = problem::ResolveStudy(spec);
   const DesignVector x = problem::ParseDesign(study, design);
   const Condition condition = FindCondition(study, args.condition);

@@ -14,13 +14,13 @@
 #include "cli/option_range.h"
 #include "cli/table_output.h"
 #include "engine/core/errors.h"
+#include "engine/core/option_check.h"
 #include "engine/sbo/optimize/one_shot.h"
 
 namespace rotorstudy::cli {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-std::string JsonReal(double x) { return std::isfinite(x) ? FormatExact(x) : "null"; }
 store::Cell OptionalReal(double x) { return std::isfinite(x) ? RealCell(x) : NullCell(); }
 
 struct OptimizeArgs {
@@ -77,74 +77,86 @@ void PrintRun(const app::OptimizationReport& report, bool json) {
   const auto& variables = study.space.variables();
   const Eigen::Index m = static_cast<Eigen::Index>(run.candidates.size());
   if (json) {
-    std::cout << fmt::format(
-        "{{\"optimization_run_id\": {}, \"ordinal\": {}, \"method\": {}, \"seed\": {}, "
-        "\"dimension\": {}, \"inputs\": {}, \"fixed_variables\": {{",
-        run.id, run.ordinal, JsonString(run.method), run.seed, run.inputs.size(),
-        nlohmann::json(run.inputs).dump());
-    for (std::size_t k = 0; k < run.fixed_variables.size(); ++k) {
-      std::cout << fmt::format("{}{}: {}", k ? ", " : "", JsonString(run.fixed_variables[k].first),
-                               JsonReal(run.fixed_variables[k].second));
+    const auto number = [](double x) { return JsonCell(RealCell(x)); };
+    const auto optional_number = [&](const std::optional<double>& x) {
+      return x ? number(*x) : nlohmann::ordered_json(nullptr);
+    };
+    nlohmann::ordered_json fixed = nlohmann::ordered_json::object();
+    for (const auto& [name, value] : run.fixed_variables) fixed[name] = number(value);
+    nlohmann::ordered_json constraints = nlohmann::ordered_json::array();
+    for (const auto& c : run.constraints) {
+      constraints.push_back({{"name", c.name},
+                             {"kind", c.kind},
+                             {"fit_id", c.fit_id ? nlohmann::ordered_json(*c.fit_id)
+                                                 : nlohmann::ordered_json(nullptr)},
+                             {"bound_kind", c.bound_kind},
+                             {"bound", optional_number(c.bound)}});
     }
-    std::cout << fmt::format("}}, \"enqueued\": {}, \"priority\": {}, \"constraints\": [",
-                             run.enqueued ? "true" : "false",
-                             run.priority ? std::to_string(*run.priority) : "null");
-    for (std::size_t k = 0; k < run.constraints.size(); ++k) {
-      const auto& c = run.constraints[k];
-      std::cout << fmt::format(
-          "{}{{\"name\": {}, \"kind\": {}, \"fit_id\": {}, \"bound_kind\": {}, \"bound\": {}}}",
-          k ? ", " : "", JsonString(c.name), JsonString(c.kind),
-          c.fit_id ? std::to_string(*c.fit_id) : "null", JsonString(c.bound_kind),
-          c.bound ? JsonReal(*c.bound) : "null");
-    }
-    std::cout << "], \"candidates\": [";
+    nlohmann::ordered_json candidates = nlohmann::ordered_json::array();
     for (Eigen::Index i = 0; i < m; ++i) {
       const auto& c = run.candidates[static_cast<std::size_t>(i)];
       const auto& s = states[static_cast<std::size_t>(i)];
       const auto& f = fits.at(c.fit_id).record;
-      std::string design, constraints, predictions;
-      for (std::size_t k = 0; k < variables.size(); ++k) {
-        design += fmt::format("{}{}: {}", k ? ", " : "", JsonString(variables[k].name),
-                              JsonReal(c.design[k]));
-      }
+      nlohmann::ordered_json design = nlohmann::ordered_json::object();
+      for (std::size_t k = 0; k < variables.size(); ++k)
+        design[variables[k].name] = number(c.design[k]);
+      nlohmann::ordered_json constraint_values = nlohmann::ordered_json::object();
       for (std::size_t k = 0; k < run.constraints.size(); ++k) {
-        constraints += fmt::format("{}{}: {}", k ? ", " : "", JsonString(run.constraints[k].name),
-                                   JsonReal(c.constraint_values[k]));
+        constraint_values[run.constraints[k].name] = number(c.constraint_values[k]);
       }
-      for (Eigen::Index j = 0; j < m; ++j) {
-        predictions += fmt::format("{}{}", j ? ", " : "", JsonReal(run.predictions(i, j)));
-      }
+      nlohmann::ordered_json predictions = nlohmann::ordered_json::array();
+      for (Eigen::Index j = 0; j < m; ++j) predictions.push_back(number(run.predictions(i, j)));
+      nlohmann::ordered_json x_unit = nlohmann::ordered_json::array();
+      for (double x : c.x_unit) x_unit.push_back(number(x));
       const double error = s.actual ? *s.actual - c.predicted : kNaN;
-      std::cout << fmt::format(
-          "{}\n  {{\"position\": {}, \"fit_id\": {}, \"response\": {}, \"surrogate\": {}, "
-          "\"feasible\": {}, \"predicted\": {}, \"predicted_sd\": {}, \"max_constraint\": {}, "
-          "\"constraints\": {{{}}}, \"design\": {{{}}}, \"x_unit\": {}, \"predictions\": [{}], "
-          "\"point_id\": {}, \"evaluation_id\": {}, \"status\": {}, \"actual\": {}, \"error\": "
-          "{}, \"actual_feasible\": {}}}",
-          i ? "," : "", c.position, c.fit_id, JsonString(f.response), JsonString(f.surrogate),
-          c.feasible ? "true" : "false", JsonReal(c.predicted),
-          c.predicted_sd ? JsonReal(*c.predicted_sd) : "null", JsonReal(c.MaxConstraint()),
-          constraints, design, nlohmann::json(c.x_unit).dump(), predictions,
-          c.point_id ? std::to_string(c.point_id) : "null",
-          c.evaluation_id ? std::to_string(*c.evaluation_id) : "null", JsonString(s.Text()),
-          s.actual ? JsonReal(*s.actual) : "null", JsonReal(error),
-          s.actual_feasible ? (*s.actual_feasible ? "true" : "false") : "null");
+      candidates.push_back(
+          {{"position", c.position},
+           {"fit_id", c.fit_id},
+           {"response", f.response},
+           {"surrogate", f.surrogate},
+           {"feasible", c.feasible},
+           {"predicted", number(c.predicted)},
+           {"predicted_sd", optional_number(c.predicted_sd)},
+           {"max_constraint", number(c.MaxConstraint())},
+           {"constraints", constraint_values},
+           {"design", design},
+           {"x_unit", x_unit},
+           {"predictions", predictions},
+           {"point_id",
+            c.point_id ? nlohmann::ordered_json(c.point_id) : nlohmann::ordered_json(nullptr)},
+           {"evaluation_id", c.evaluation_id ? nlohmann::ordered_json(*c.evaluation_id)
+                                             : nlohmann::ordered_json(nullptr)},
+           {"status", s.Text()},
+           {"actual", optional_number(s.actual)},
+           {"error", number(error)},
+           {"actual_feasible", s.actual_feasible ? nlohmann::ordered_json(*s.actual_feasible != 0)
+                                                 : nlohmann::ordered_json(nullptr)}});
     }
-    std::string distances;
+    nlohmann::ordered_json distances = nlohmann::ordered_json::array();
     for (Eigen::Index i = 0; i < m; ++i) {
-      distances += i ? ", [" : "[";
-      for (Eigen::Index j = 0; j < m; ++j) {
-        distances += fmt::format("{}{}", j ? ", " : "", JsonReal(run.relative_distances(i, j)));
-      }
-      distances += "]";
+      nlohmann::ordered_json row = nlohmann::ordered_json::array();
+      for (Eigen::Index j = 0; j < m; ++j) row.push_back(number(run.relative_distances(i, j)));
+      distances.push_back(row);
     }
-    std::cout << fmt::format(
-        "\n], \"relative_distances\": [{}], \"mean_distance\": {}, \"max_distance\": {}, "
-        "\"min_distance\": {}, \"wall_time_s\": {}}}\n",
-        distances, run.mean_distance ? JsonReal(*run.mean_distance) : "null",
-        run.max_distance ? JsonReal(*run.max_distance) : "null",
-        run.min_distance ? JsonReal(*run.min_distance) : "null",
-        run.wall_time_s ? JsonReal(*run.wall_time_s) : "null");
+    const nlohmann::ordered_json out = {
+        {"optimization_run_id", run.id},
+        {"ordinal", run.ordinal},
+        {"method", run.method},
+        {"seed", run.seed},
+        {"dimension", run.inputs.size()},
+        {"inputs", run.inputs},
+        {"fixed_variables", fixed},
+        {"enqueued", run.enqueued},
+        {"priority",
+         run.priority ? nlohmann::ordered_json(*run.priority) : nlohmann::ordered_json(nullptr)},
+        {"constraints", constraints},
+        {"candidates", candidates},
+        {"relative_distances", distances},
+        {"mean_distance", optional_number(run.mean_distance)},
+        {"max_distance", optional_number(run.max_distance)},
+        {"min_distance", optional_number(run.min_distance)},
+        {"wall_time_s", optional_number(run.wall_time_s)}};
+    std::cout << DumpJson(out) << "\n";
     return;
   }
 
@@ -266,7 +278,8 @@ void RunOptimize(const GlobalOptions& options, const OptimizeArgs& args) {
   } else if (args.method == "island-ga") {
     request.method = sbo::GlobalMethod::kIslandGa;
   } else {
-    throw UsageError(fmt::format("--method '{}' must be direct-l or island-ga", args.method));
+    throw UsageError(
+        FlagMessage("--method", OptionValue(args.method), "is not direct-l or island-ga"));
   }
   request.method_name = args.method;
   for (const auto& text : args.constraint_fits) {

@@ -34,7 +34,6 @@ void Run(const GlobalOptions& options, const ParetoArgs& args) {
   const sbo::ParetoSet& set = out.set;
   const Eigen::MatrixXd& objectives = out.objectives;
   const int m = static_cast<int>(out.objective_labels.size());
-  const nlohmann::json objective_names = out.objective_labels;
   std::vector<std::string> columns = {"evaluation_id"};
   for (const auto& label : out.objective_labels) columns.push_back(label);
   for (const auto& v : study.space.variables()) columns.push_back(v.name);
@@ -48,7 +47,9 @@ void Run(const GlobalOptions& options, const ParetoArgs& args) {
     for (double x : out.designs[static_cast<std::size_t>(row)].values()) {
       cells.push_back(RealCell(x));
     }
-    cells.push_back(std::isfinite(member.crowding) ? RealCell(member.crowding) : TextCell("inf"));
+    // A front's two ends have an infinite crowding distance: "inf" in the table, null in JSON
+    // (a number field; docs/cli.md).
+    cells.push_back(RealCell(member.crowding));
     cells.push_back(RealCell(member.contribution));
     table.Add(std::move(cells));
   }
@@ -58,13 +59,15 @@ void Run(const GlobalOptions& options, const ParetoArgs& args) {
     WriteSvgFile(ParetoFrontPlot(out), args.plot);
   }
   if (args.json) {
-    std::cout << fmt::format(
-        "{{\"pareto_set_id\": {}, \"objectives\": {}, \"reference_point\": {}, "
-        "\"reference_rule\": {}, \"hypervolume\": {}, \"members\": ",
-        out.pareto_set_id, objective_names.dump(), reference_json.dump(),
-        JsonString(out.reference_rule), FormatExact(set.hypervolume));
-    table.Print(std::cout, OutputFormat::kJson);
-    std::cout << "}\n";
+    nlohmann::ordered_json reference_point = nlohmann::ordered_json::array();
+    for (int k = 0; k < m; ++k) reference_point.push_back(JsonCell(RealCell(out.reference(k))));
+    const nlohmann::ordered_json document = {{"pareto_set_id", out.pareto_set_id},
+                                             {"objectives", out.objective_labels},
+                                             {"reference_point", reference_point},
+                                             {"reference_rule", out.reference_rule},
+                                             {"hypervolume", JsonCell(RealCell(set.hypervolume))},
+                                             {"members", table.Json()}};
+    std::cout << DumpJson(document) << "\n";
     return;
   }
   std::cout << fmt::format(

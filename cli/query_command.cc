@@ -14,6 +14,7 @@
 #include "cli/command_table.h"
 #include "cli/table_output.h"
 #include "engine/core/errors.h"
+#include "engine/core/option_check.h"
 
 namespace rotorstudy::cli {
 namespace {
@@ -23,8 +24,9 @@ constexpr double kMaxTimeoutS = 86400.0;
 void Query(const GlobalOptions& options, const std::string& study, const std::string& sql, bool csv,
            bool json, double timeout_s) {
   if (!(timeout_s > 0.0 && timeout_s <= kMaxTimeoutS)) {
-    throw UsageError(fmt::format("--timeout must be more than 0 and at most {} seconds, not {}",
-                                 kMaxTimeoutS, timeout_s));
+    throw UsageError(FlagMessage(
+        "--timeout", OptionValue(timeout_s),
+        "is not in " + IntervalText("0", fmt::format("{}", kMaxTimeoutS), true, false, "seconds")));
   }
   store::Connection db = app::OpenStudyQuery(options.db_path, study);
   const OutputFormat format =

@@ -2,6 +2,7 @@
 // their reasons.
 #include <fmt/format.h>
 
+#include <cmath>
 #include <iostream>
 
 #include "app/study_status.h"
@@ -30,16 +31,24 @@ void Run(const GlobalOptions& options, const std::string& name, bool json) {
   }
 
   if (json) {
-    std::cout << fmt::format(
-        "{{\"study\": {}, \"total\": {}, \"queued\": {}, \"running\": {}, \"done\": {}, "
-        "\"failed\": {}, \"cancelled\": {}, \"cached\": {}, \"rate_per_s\": {}, "
-        "\"eta_s\": {}, \"mean_wall_time_s\": {}, \"failures\": ",
-        JsonString(study.name), total, queued, running, done, failed, cancelled, cached,
-        FormatExact(rate), eta >= 0 ? FormatExact(eta) : "null", FormatExact(mean_wall));
-    failures.Print(std::cout, OutputFormat::kJson);
-    std::cout << ", \"running_claims\": ";
-    running_table.Print(std::cout, OutputFormat::kJson);
-    std::cout << "}\n";
+    const auto number = [](double x) {
+      return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
+    };
+    const nlohmann::ordered_json out = {
+        {"study", study.name},
+        {"total", total},
+        {"queued", queued},
+        {"running", running},
+        {"done", done},
+        {"failed", failed},
+        {"cancelled", cancelled},
+        {"cached", cached},
+        {"rate_per_s", number(rate)},
+        {"eta_s", eta >= 0 ? number(eta) : nlohmann::ordered_json(nullptr)},
+        {"mean_wall_time_s", number(mean_wall)},
+        {"failures", failures.Json()},
+        {"running_claims", running_table.Json()}};
+    std::cout << DumpJson(out) << "\n";
     return;
   }
   std::cout << fmt::format("study {}: {} evaluations\n", study.name, total);

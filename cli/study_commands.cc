@@ -13,8 +13,7 @@ namespace {
 void Create(const GlobalOptions& options, const std::string& spec_path, bool json) {
   const app::CreatedStudy created = app::CreateStudyFromSpec(options.db_path, spec_path);
   if (json) {
-    std::cout << fmt::format("{{\"id\": {}, \"name\": {}}}\n", created.id,
-                             JsonString(created.name));
+    std::cout << DumpJson({{"id", created.id}, {"name", created.name}}) << "\n";
     return;
   }
   std::string objectives;
@@ -72,26 +71,27 @@ void Show(const GlobalOptions& options, const std::string& name, bool json) {
                       s.min_distance ? RealCell(*s.min_distance) : NullCell()});
   }
   if (json) {
-    std::cout << "{\"id\": " << study.id << ", \"name\": " << JsonString(study.name)
-              << ", \"kind\": " << JsonString(study.kind)
-              << ", \"description\": " << JsonString(study.description)
-              << ", \"seed\": " << study.seed
-              << ", \"evaluator\": " << JsonString(study.evaluator_identity)
-              << ", \"fidelity\": " << JsonString(study.fidelity)
-              << ", \"max_attempts\": " << study.max_attempts
-              << ", \"spec_path\": " << JsonString(study.spec_path) << ",\n\"design_variables\": ";
-    variables.Print(std::cout, OutputFormat::kJson);
-    std::cout << ", \"outputs\": ";
-    outputs.Print(std::cout, OutputFormat::kJson);
-    std::cout << ", \"conditions\": ";
-    conditions.Print(std::cout, OutputFormat::kJson);
-    std::cout << ", \"samples\": ";
-    sample_table.Print(std::cout, OutputFormat::kJson);
-    std::cout << fmt::format(
-        ", \"progress\": {{\"total\": {}, \"queued\": {}, \"running\": {}, \"done\": {}, "
-        "\"failed\": {}, \"cancelled\": {}}}}}\n",
-        progress.total, progress.queued, progress.running, progress.done, progress.failed,
-        progress.cancelled);
+    const nlohmann::ordered_json out = {{"id", study.id},
+                                        {"name", study.name},
+                                        {"kind", study.kind},
+                                        {"description", study.description},
+                                        {"seed", study.seed},
+                                        {"evaluator", study.evaluator_identity},
+                                        {"fidelity", study.fidelity},
+                                        {"max_attempts", study.max_attempts},
+                                        {"spec_path", study.spec_path},
+                                        {"design_variables", variables.Json()},
+                                        {"outputs", outputs.Json()},
+                                        {"conditions", conditions.Json()},
+                                        {"samples", sample_table.Json()},
+                                        {"progress",
+                                         {{"total", progress.total},
+                                          {"queued", progress.queued},
+                                          {"running", progress.running},
+                                          {"done", progress.done},
+                                          {"failed", progress.failed},
+                                          {"cancelled", progress.cancelled}}}};
+    std::cout << DumpJson(out) << "\n";
     return;
   }
   std::cout << fmt::format("study      {} (id {})\nkind       {}\n", study.name, study.id,

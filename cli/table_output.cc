@@ -51,48 +51,33 @@ std::string ExactText(const Cell& cell) {
   return DisplayText(cell);
 }
 
-std::string JsonString(const std::string& text) {
-  std::string out = "\"";
-  for (unsigned char c : text) {
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\r':
-        out += "\\r";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      default:
-        if (c < 0x20) {
-          out += fmt::format("\\u{:04x}", c);
-        } else {
-          out += static_cast<char>(c);
-        }
-    }
-  }
-  return out + "\"";
+std::string DumpJson(const nlohmann::ordered_json& json) {
+  // Bytes that are not UTF-8 (a study's text may hold any) become U+FFFD instead of throwing.
+  return json.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
 }
 
-static std::string JsonValue(const Cell& cell) {
+std::string JsonString(const std::string& text) { return DumpJson(text); }
+
+nlohmann::ordered_json JsonCell(const Cell& cell) {
   switch (cell.type) {
     case Cell::Type::kNull:
-      return "null";
+      return nullptr;
     case Cell::Type::kInteger:
-      return std::to_string(cell.integer);
+      return cell.integer;
     case Cell::Type::kReal:
-      return std::isfinite(cell.real) ? FormatExact(cell.real) : "null";
+      return std::isfinite(cell.real) ? nlohmann::ordered_json(cell.real)
+                                      : nlohmann::ordered_json(nullptr);
     case Cell::Type::kText:
-      return JsonString(cell.text);
+      return cell.text;
   }
-  return "null";
+  return nullptr;
+}
+
+nlohmann::ordered_json JsonObject(const std::vector<std::string>& columns,
+                                  const std::vector<Cell>& row) {
+  nlohmann::ordered_json object = nlohmann::ordered_json::object();
+  for (std::size_t i = 0; i < columns.size(); ++i) object[columns[i]] = JsonCell(row[i]);
+  return object;
 }
 
 static std::string CsvField(const std::string& text) {
@@ -117,9 +102,11 @@ void WriteCsvRow(std::ostream& out, const std::vector<Cell>& row) {
 
 void WriteJsonObject(std::ostream& out, const std::vector<std::string>& columns,
                      const std::vector<Cell>& row) {
+  // Keys and values by nlohmann-json, one `"key": value` pair after another so that a row reads
+  // as one line (a column named twice is written twice, as a query may return it).
   out << '{';
   for (std::size_t i = 0; i < columns.size(); ++i) {
-    out << (i ? ", " : "") << JsonString(columns[i]) << ": " << JsonValue(row[i]);
+    out << (i ? ", " : "") << JsonString(columns[i]) << ": " << DumpJson(JsonCell(row[i]));
   }
   out << '}';
 }
@@ -201,6 +188,12 @@ void TablePrinter::Print(std::ostream& out, OutputFormat format) const {
   RowWriter writer(out, format, columns_, rows_.size() + 1);
   for (const auto& row : rows_) writer.Add(row);
   writer.Finish();
+}
+
+nlohmann::ordered_json TablePrinter::Json() const {
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  for (const auto& row : rows_) rows.push_back(JsonObject(columns_, row));
+  return rows;
 }
 
 }  // namespace rotorstudy::cli

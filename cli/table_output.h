@@ -2,6 +2,7 @@
 // every command whose output is data.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -46,6 +47,8 @@ class TablePrinter {
   explicit TablePrinter(std::vector<std::string> columns) : columns_(std::move(columns)) {}
   void Add(std::vector<store::Cell> row) { rows_.push_back(std::move(row)); }
   void Print(std::ostream& out, OutputFormat format) const;
+  // The rows as a JSON array of objects, for a command that prints them inside a document.
+  nlohmann::ordered_json Json() const;
   std::size_t size() const { return rows_.size(); }
 
  private:
@@ -72,5 +75,14 @@ std::string DisplayText(const store::Cell& cell);
 std::string ExactText(const store::Cell& cell);
 // A JSON string literal.
 std::string JsonString(const std::string& text);
+
+// The JSON value of a cell (a non-finite real is null) and a row as an object.
+nlohmann::ordered_json JsonCell(const store::Cell& cell);
+nlohmann::ordered_json JsonObject(const std::vector<std::string>& columns,
+                                  const std::vector<store::Cell>& row);
+
+// Every JSON document a command prints, compact, built with nlohmann-json; text that is not UTF-8
+// is replaced (U+FFFD), never a reason to fail.
+std::string DumpJson(const nlohmann::ordered_json& json);
 
 }  // namespace rotorstudy::cli

@@ -10,6 +10,7 @@
 
 #include "engine/control/flap_input.h"
 #include "engine/core/errors.h"
+#include "engine/core/option_check.h"
 #include "engine/rotor/acoustics/response_noise_input.h"
 
 namespace rotorstudy::control {
@@ -42,9 +43,9 @@ std::vector<ControlQuantity> ParseControl(const std::string& name) {
   if (name == "power") return {ControlQuantity::kPower};
   if (name == "vibration+noise") return {ControlQuantity::kVibration, ControlQuantity::kNoise};
   if (name == "vibration+power") return {ControlQuantity::kVibration, ControlQuantity::kPower};
-  throw InputError(fmt::format(
-      "control '{}': must be one of vibration, noise, power, vibration+noise, vibration+power",
-      name));
+  throw InputError(
+      OptionMessage("RotorActiveSettings.control", OptionValue(name),
+                    "must be one of vibration, noise, power, vibration+noise, vibration+power"));
 }
 
 int ControlVectorSize(ControlQuantity q) { return q == ControlQuantity::kPower ? 1 : 12; }

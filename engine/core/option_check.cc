@@ -16,4 +16,9 @@ std::string OptionMessage(const std::string& field, const std::string& value,
   return fmt::format("{} = {}: {}", field, value, rule);
 }
 
+std::string FlagMessage(const std::string& flag, const std::string& value,
+                        const std::string& problem) {
+  return fmt::format("{}: {} {}", flag, value, problem);
+}
+
 }  // namespace rotorstudy

@@ -67,7 +67,8 @@ TEST_F(HhcCli, HhcRunRefusesASpecWithoutFlapsAndAnUnknownControl) {
                                    "baseline", "--control", "vibrations"},
                                   {}, dir_.path());
   EXPECT_EQ(bad.exit_code, 2);
-  EXPECT_NE(bad.err.find("active.control = 'vibrations' must be one of"), std::string::npos)
+  EXPECT_NE(bad.err.find("--control: 'vibrations' must be one of"),
+            std::string::npos)
       << bad.err;
 }
 
@@ -126,7 +127,7 @@ TEST_F(HhcCli, DbCopyCarriesTheHhcRows) {
 TEST_F(HhcCli, ActiveErrorsNameTheField) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"[active]\ncontrol = \"vibrations\"\n", "active.control = 'vibrations'"},
-      {"[active]\nw_alpha = 1.5\n", "active.w_alpha = 1.5 must be in [0, 1]"},
+      {"[active]\nw_alpha = 1.5\n", "active.w_alpha = 1.5: must be in [0, 1]"},
       {"[active]\nrelaxaton = 0.5\n", "active.relaxaton: unknown key (did you mean 'relaxation'?)"},
       {"[active]\nvibration_weights = [1, 1]\n", "active.vibration_weights: must be six numbers"},
   };

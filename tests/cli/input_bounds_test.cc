@@ -160,8 +160,8 @@ TEST_F(InputBoundsCli, FlagsAtTheEdgesOfTheirRangesAreAccepted) {
   MustSucceed(samples);
   // Seeds are stored as signed 64-bit integers (2^64 - 1 as -1); 0x10 is 16, not 0x10 octal.
   EXPECT_NE(samples.out.find("\n-1\n16\n"), std::string::npos) << samples.out;
-  MustSucceed(Rs({"worker", "--until-idle", "--lease=86400", "--poll=0.001", "--jobs=1",
-                  "--max-claims=0"}));
+  MustSucceed(Rs(
+      {"worker", "--until-idle", "--lease=86400", "--poll=0.001", "--jobs=1", "--max-claims=0"}));
   Db db(db_);
   EXPECT_EQ(db.Int("SELECT count(*) FROM evaluation WHERE status <> 2"), 0);
 }
@@ -219,26 +219,24 @@ TEST_F(InputBoundsCli, OutOfRangeSpecSettingsAreRefusedWithOneLine) {
            "name = \"y\"\n";
   };
   const std::vector<std::pair<std::string, std::string>> specs = {
-      {rosenbrock + "dimension = 0\n",
-       "bad.toml:7: problem.dimension: 0 is not between 1 and 1000"},
-      {rosenbrock + "dimension = -1\n", "problem.dimension: -1 is not between 1 and 1000"},
-      {rosenbrock + "dimension = 1001\n", "problem.dimension: 1001 is not between 1 and 1000"},
+      {rosenbrock + "dimension = 0\n", "bad.toml:7: problem.dimension = 0: not in [1, 1000]"},
+      {rosenbrock + "dimension = -1\n", "problem.dimension = -1: not in [1, 1000]"},
+      {rosenbrock + "dimension = 1001\n", "problem.dimension = 1001: not in [1, 1000]"},
       {rosenbrock + "dimension = 1\n", "dimension 1 is outside [2, 1000]"},
       {branin + "dimension = 3\n", "has dimension 2 only, not 3"},
-      {command("1e300"), "problem.timeout_s: 1e+300 is not in (0, 2592000] seconds"},
-      {command("0"), "problem.timeout_s: 0 is not in (0, 2592000] seconds"},
-      {branin + "[ego]\nbatch = 0\n", "ego.batch: 0 is not between 1 and 1000"},
-      {branin + "[ego]\nbatch = 1001\n", "ego.batch: 1001 is not between 1 and 1000"},
-      {branin + "[ego]\nmax_iterations = 0\n", "ego.max_iterations: 0 is not between 1 and 100000"},
-      {branin + "[ego]\nmin_iterations = 0\n", "ego.min_iterations: 0 is not between"},
-      {branin + "[ego]\nmax_evaluations = -1\n", "ego.max_evaluations: -1 is not between"},
-      {branin + "[ego]\ninitial_samples = -1\n",
-       "ego.initial_samples: -1 is not between 0 and 10000"},
-      {branin + "[ego]\ninitial_samples = 10001\n", "ego.initial_samples: 10001 is not between"},
+      {command("1e300"), "problem.timeout_s = 1e+300: not in (0, 2592000] seconds"},
+      {command("0"), "problem.timeout_s = 0: not in (0, 2592000] seconds"},
+      {branin + "[ego]\nbatch = 0\n", "ego.batch = 0: not in [1, 1000]"},
+      {branin + "[ego]\nbatch = 1001\n", "ego.batch = 1001: not in [1, 1000]"},
+      {branin + "[ego]\nmax_iterations = 0\n", "ego.max_iterations = 0: not in [1, 100000]"},
+      {branin + "[ego]\nmin_iterations = 0\n", "ego.min_iterations = 0: not in ["},
+      {branin + "[ego]\nmax_evaluations = -1\n", "ego.max_evaluations = -1: not in ["},
+      {branin + "[ego]\ninitial_samples = -1\n", "ego.initial_samples = -1: not in [0, 10000]"},
+      {branin + "[ego]\ninitial_samples = 10001\n", "ego.initial_samples = 10001: not in ["},
       {branin + "[ego]\nwall_time_s = inf\n", "ego.wall_time_s"},
       {branin + "[ego]\nwall_time_s = 1e9\n",
-       "ego.wall_time_s: 1000000000 is not in [0, 31536000]"},
-      {branin + "[ego]\nei_tolerance = 2.0\n", "ego.ei_tolerance: 2 is not in [0, 1]"},
+       "ego.wall_time_s = 1000000000: not in [0, 31536000] seconds"},
+      {branin + "[ego]\nei_tolerance = 2.0\n", "ego.ei_tolerance = 2: not in [0, 1]"},
       {branin + "[ego]\nreference_point = [inf]\n", "ego.reference_point: must be finite"},
       {branin + "[designs]\na = [nan, 1.0]\n", "designs.a: must be finite"},
       {branin + "[queue]\nmax_attempts = 0\n", "queue.max_attempts"},

@@ -1,7 +1,9 @@
 // Issue 13, item 5: what a user runs into. `eval NAME --evaluation ID` re-evaluates a stored
 // design beside its stored values and says whether it is feasible; Ctrl-C stops `ego run` and
 // `worker` with the command that goes on and a non-zero exit; `ego status` tells an interrupted
-// run from a running one; `ego run` reports each finished evaluation.
+// run from a running one; `ego run` reports each finished evaluation. Item 4: one meaning per
+// flag, reports on stdout, null for a non-finite number in JSON, fractions unless named percent.
+#include <fmt/format.h>
 #include <signal.h>
 
 #include <chrono>
@@ -289,6 +291,59 @@ TEST_F(UsabilityCli, SamplePrintsTheIdFitTestSampleTakes) {
   const RunResult retry = Rs({"retry", "branin", "--json"});
   MustSucceed(retry);
   EXPECT_EQ(nlohmann::json::parse(retry.out)["requeued"], 3) << retry.out;
+}
+
+// Issue 13, item 4: reports print to stdout (`export` writes files); a non-finite number is null
+// in JSON; a share is a fraction wherever it is shown unless its name says percent.
+TEST_F(UsabilityCli, ReportsGoToStdoutWithNullForInfinityAndFractionsAsStored) {
+  MustSucceed(Rs({"study", "create", "--spec", SourceDir() + "/examples/benchmarks/branin.toml"}));
+  MustSucceed(Rs({"sample", "branin", "--olh", "10"}));
+  MustSucceed(Rs({"worker", "branin", "--until-idle", "--quiet"}));
+  const RunResult fit = Rs({"fit", "branin", "--surrogate", "poly", "--response", "f"});
+  MustSucceed(fit);
+  // Files beside the database and its -wal and -shm files.
+  auto others = [&] {
+    int n = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(dir_.path())) {
+      n += entry.path().string().rfind(db_, 0) != 0;
+    }
+    return n;
+  };
+  const int before = others();
+  const RunResult csv = Rs({"fits", "branin", "--csv"});
+  MustSucceed(csv);
+  EXPECT_EQ(csv.out.rfind("fit_id,response,", 0), 0u) << csv.out;
+  const RunResult json = Rs({"fits", "branin", "--json"});
+  MustSucceed(json);
+  EXPECT_EQ(others(), before);  // nothing written beside the database
+  // `fit` shows the LOO mean error as the fraction `fits` and the store keep, with no % sign.
+  const double loo_mean = nlohmann::json::parse(json.out)[0]["loo_mean_error"].get<double>();
+  EXPECT_NE(fit.out.find(fmt::format("mean {:.3g}, ", loo_mean)), std::string::npos) << fit.out;
+  EXPECT_EQ(fit.out.find('%'), std::string::npos) << fit.out;
+  EXPECT_DOUBLE_EQ(Db(db_).Real("SELECT loo_mean_error FROM surrogate_fit"), loo_mean);
+  // The ends of a Pareto front have an infinite crowding distance: null in JSON, inf in the table.
+  const std::string zdt =
+      WriteFile("zdt.toml",
+                "[study]\nname = \"zdt\"\nseed = 3\n[problem]\nkind = \"benchmark\"\nfunction = "
+                "\"zdt1\"\ndimension = 3\n");
+  MustSucceed(Rs({"study", "create", "--spec", zdt}));
+  MustSucceed(Rs({"sample", "zdt", "--olh", "12"}));
+  MustSucceed(Rs({"worker", "zdt", "--until-idle", "--quiet"}));
+  const RunResult pareto = Rs({"pareto", "zdt", "--json"});
+  MustSucceed(pareto);
+  const nlohmann::json members = nlohmann::json::parse(pareto.out)["members"];
+  int nulls = 0;
+  for (const auto& member : members) {
+    if (member["crowding"].is_null()) {
+      ++nulls;
+    } else {
+      EXPECT_TRUE(member["crowding"].is_number()) << pareto.out;
+    }
+  }
+  EXPECT_GE(nulls, members.size() > 1 ? 2 : 1) << pareto.out;
+  const RunResult table = Rs({"pareto", "zdt"});
+  MustSucceed(table);
+  EXPECT_NE(table.out.find("inf"), std::string::npos) << table.out;
 }
 
 }  // namespace

@@ -43,7 +43,7 @@ TEST_F(WorkflowCli, SampleWorkAndQueryABenchmark) {
   EXPECT_LT(std::stod(best.out.substr(6)), -0.1);
   const RunResult status = Rs({"status", "hartmann6", "--json"});
   MustSucceed(status);
-  EXPECT_NE(status.out.find("\"done\": 40"), std::string::npos) << status.out;
+  EXPECT_EQ(nlohmann::json::parse(status.out)["done"], 40) << status.out;
 }
 
 TEST_F(WorkflowCli, SameSeedGivesTheSamePointsAndResultsBitForBit) {

@@ -8,6 +8,7 @@
 
 #include "engine/core/design_space.h"
 #include "engine/core/errors.h"
+#include "engine/core/option_check.h"
 
 namespace rotorstudy::problem {
 
@@ -41,35 +42,36 @@ control::HhcSettings RotorActiveSettings::Controller() const {
 }
 
 bool RotorActiveSettings::IsValid(std::string* why) const {
-  std::string m;
+  const OptionCheck check("RotorActiveSettings", why);
   const auto& names = control::ControlNames();
   if (std::find(names.begin(), names.end(), control) == names.end()) {
-    m = fmt::format(
-        "active.control = '{}' must be one of vibration, noise, power, vibration+noise, "
-        "vibration+power",
-        control);
-  } else if (!(w_alpha >= 0.0 && w_alpha <= 1.0)) {
-    m = fmt::format("active.w_alpha = {} must be in [0, 1]", w_alpha);
-  } else if (updates < 0 || updates > 100) {
-    m = fmt::format("active.updates = {} must be in [1, 100] (0: the seed's 8 or 15)", updates);
-  } else if (!(relaxation > 0.0 && relaxation <= 1.0)) {
-    m = fmt::format("active.relaxation = {} must be in (0, 1]", relaxation);
-  } else if (!(flap_limit_deg > 0.0 && flap_limit_deg <= 20.0)) {
-    m = fmt::format("active.flap_limit_deg = {} must be in (0, 20] deg", flap_limit_deg);
-  } else if (!(limit_band > 0.0 && limit_band < 1.0)) {
-    m = fmt::format("active.limit_band = {} must be in (0, 1)", limit_band);
-  } else if (!(identification_step_deg > 0.0 && identification_step_deg <= 5.0)) {
-    m = fmt::format("active.identification_step_deg = {} must be in (0, 5] deg",
-                    identification_step_deg);
-  } else {
-    for (double w : vibration_weights) {
-      if (!(w >= 0.0 && std::isfinite(w))) {
-        m = "active.vibration_weights: each of the six must be finite and >= 0";
-      }
+    return check.Fail("control", control,
+                      "must be one of vibration, noise, power, vibration+noise, vibration+power");
+  }
+  if (!(w_alpha >= 0.0 && w_alpha <= 1.0))
+    return check.Fail("w_alpha", w_alpha, "must be in [0, 1]");
+  if (updates < 0 || updates > 100) {
+    return check.Fail("updates", updates, "must be in [1, 100] (0: the seed's 8 or 15)");
+  }
+  if (!(relaxation > 0.0 && relaxation <= 1.0)) {
+    return check.Fail("relaxation", relaxation, "must be in (0, 1]");
+  }
+  if (!(flap_limit_deg > 0.0 && flap_limit_deg <= 20.0)) {
+    return check.Fail("flap_limit_deg", flap_limit_deg, "must be in (0, 20] deg");
+  }
+  if (!(limit_band > 0.0 && limit_band < 1.0)) {
+    return check.Fail("limit_band", limit_band, "must be in (0, 1)");
+  }
+  if (!(identification_step_deg > 0.0 && identification_step_deg <= 5.0)) {
+    return check.Fail("identification_step_deg", identification_step_deg, "must be in (0, 5] deg");
+  }
+  for (std::size_t i = 0; i < vibration_weights.size(); ++i) {
+    const double w = vibration_weights[i];
+    if (!(w >= 0.0 && std::isfinite(w))) {
+      return check.Fail(fmt::format("vibration_weights[{}]", i), w, "must be finite and >= 0");
     }
   }
-  if (!m.empty() && why != nullptr) *why = m;
-  return m.empty();
+  return true;
 }
 
 std::string RotorActiveSettings::Canonical() const {

@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "engine/core/errors.h"
+#include "engine/core/option_check.h"
 #include "engine/problem/rotor/rotor_design_context.h"
 #include "engine/problem/rotor/rotor_evaluation_stages.h"
 
@@ -36,12 +37,15 @@ bool RotorEvaluatorOptions::IsValid(std::string* why) const {
         stress.IsValid(why) && noise.IsValid(why))) {
     return false;
   }
+  // The layout's message names the flap's own field (TrailingEdgeFlap.*).
   const std::string f = rotor::CheckFlapLayout(BladeFlaps(flaps, 1.0), 0.0);
-  if (why != nullptr && !f.empty()) *why = "flaps: " + f;
-  if (!f.empty()) return false;
-  if (active.enabled && !flaps.present()) {
-    if (why != nullptr) *why = "active: higher-harmonic control needs flaps ([flaps] layout)";
+  if (!f.empty()) {
+    if (why != nullptr) *why = f;
     return false;
+  }
+  if (active.enabled && !flaps.present()) {
+    return OptionCheck("RotorActiveSettings", why)
+        .Fail("enabled", true, "higher-harmonic control needs flaps ([flaps] layout)");
   }
   return !active.enabled || active.IsValid(why);
 }
@@ -135,7 +139,7 @@ RotorEvaluator::RotorEvaluator(int configuration, rotor::BaselineVariant variant
                                RotorEvaluatorOptions options)
     : structure_(configuration, variant, options.structure), options_(std::move(options)) {
   std::string why;
-  if (!options_.IsValid(&why)) throw InputError("rotor evaluator options: " + why);
+  if (!options_.IsValid(&why)) throw InputError(why);
 }
 
 std::string RotorEvaluator::Identity() const {

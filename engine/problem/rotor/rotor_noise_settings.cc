@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "engine/core/design_space.h"
+#include "engine/core/option_check.h"
 
 namespace rotorstudy::problem {
 
@@ -21,18 +22,17 @@ rotor::acoustics::AcousticPath RotorNoiseSettings::PathAt(const std::string& lev
 }
 
 bool RotorNoiseSettings::IsValid(std::string* why) const {
-  std::string m;
+  const OptionCheck check("RotorNoiseSettings", why);
   if (path != "auto" && path != "compact" && path != "panel") {
-    m = fmt::format("noise.path = '{}' is not \"auto\", \"compact\" or \"panel\"", path);
-  } else if (!(thickness_ratio > 0.0 && thickness_ratio <= 0.3)) {
-    m = fmt::format("noise.thickness_ratio = {} must be in (0, 0.3]", thickness_ratio);
-  } else if (!(j_n_limit_pa >= 0.0) || !std::isfinite(j_n_limit_pa)) {
-    m = fmt::format("noise.j_n_limit = {} must be finite and > 0 (Pa)", j_n_limit_pa);
-  } else if (!options.IsValid(&m)) {
-    m = "noise: " + m;
+    return check.Fail("path", path, "must be \"auto\", \"compact\" or \"panel\"");
   }
-  if (!m.empty() && why != nullptr) *why = m;
-  return m.empty();
+  if (!(thickness_ratio > 0.0 && thickness_ratio <= 0.3)) {
+    return check.Fail("thickness_ratio", thickness_ratio, "must be in (0, 0.3]");
+  }
+  if (!(j_n_limit_pa >= 0.0) || !std::isfinite(j_n_limit_pa)) {
+    return check.Fail("j_n_limit_pa", j_n_limit_pa, "must be finite and >= 0 Pa (0: no limit)");
+  }
+  return options.IsValid(why);
 }
 
 std::string RotorNoiseSettings::Canonical() const {

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <tuple>
 
+#include "engine/core/option_check.h"
+
 namespace rotorstudy::problem {
 
 StructuralConstraintOptions StructuralConstraintOptions::Chapter8() { return {}; }
@@ -19,25 +21,23 @@ StructuralConstraintOptions StructuralConstraintOptions::Chapter10() {
 }
 
 bool StructuralConstraintOptions::IsValid(std::string* why) const {
-  auto fail = [why](std::string m) {
-    if (why != nullptr) *why = std::move(m);
-    return false;
-  };
+  const OptionCheck check("StructuralConstraintOptions", why);
   const FrequencyBounds& b = bounds;
   for (auto [name, lo, hi] :
        {std::tuple{"lag", b.lag_lower, b.lag_upper}, std::tuple{"flap", b.flap_lower, b.flap_upper},
         std::tuple{"torsion", b.torsion_lower, b.torsion_upper}}) {
     if (!(lo > 0.0 && hi > lo)) {
-      return fail(
-          fmt::format("bounds.{}: [{}, {}] /rev must satisfy 0 < lower < upper", name, lo, hi));
+      return check.FailText(fmt::format("bounds.{}_lower/{}_upper", name, name),
+                            fmt::format("[{}, {}]", lo, hi),
+                            "must satisfy 0 < lower < upper (/rev)");
     }
   }
   if (!(resonance_clearance_per_rev > 0.0 && resonance_clearance_per_rev < 0.5)) {
-    return fail(fmt::format("resonance_clearance_per_rev = {} must be in (0, 0.5)",
-                            resonance_clearance_per_rev));
+    return check.Fail("resonance_clearance_per_rev", resonance_clearance_per_rev,
+                      "must be in (0, 0.5) /rev");
   }
   if (!(autorotation_fraction > 0.0 && autorotation_fraction <= 1.0)) {
-    return fail(fmt::format("autorotation_fraction = {} must be in (0, 1]", autorotation_fraction));
+    return check.Fail("autorotation_fraction", autorotation_fraction, "must be in (0, 1]");
   }
   return true;
 }

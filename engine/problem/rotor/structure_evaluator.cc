@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "engine/core/errors.h"
+#include "engine/core/option_check.h"
 
 namespace rotorstudy::problem {
 
@@ -27,10 +28,10 @@ bool StructuralOptions::IsValid(std::string* why) const {
   if (!analysis.IsValid(why) || !constraints.IsValid(why)) return false;
   const rotor::ModalSelection& m = analysis.modes;
   if (m.flap < 3 || m.lag < 2 || m.torsion < 2 || m.axial < 1) {
-    if (why != nullptr) {
-      *why = "analysis.modes must keep at least 3 flap, 2 lag, 2 torsion and 1 axial mode";
-    }
-    return false;
+    return OptionCheck("StructuralOptions", why)
+        .FailText("analysis.modes.flap/lag/torsion/axial",
+                  fmt::format("{}/{}/{}/{}", m.flap, m.lag, m.torsion, m.axial),
+                  "must keep at least 3 flap, 2 lag, 2 torsion and 1 axial mode");
   }
   return true;
 }
@@ -79,7 +80,7 @@ StructuralProblem::StructuralProblem(int configuration, rotor::BaselineVariant v
                                      StructuralOptions options)
     : configuration_(configuration, variant), options_(std::move(options)) {
   std::string why;
-  if (!options_.IsValid(&why)) throw InputError("structural options: " + why);
+  if (!options_.IsValid(&why)) throw InputError(why);
   sections_ =
       std::make_shared<const rotor::BladeSectionModel>(configuration_.rotor().section_layout);
   const rotor::BladeDefinition blade = configuration_.Blade(configuration_.Baseline(), sections_);

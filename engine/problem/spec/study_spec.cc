@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "engine/core/errors.h"
+#include "engine/core/option_check.h"
 #include "engine/core/text.h"
 
 namespace rotorstudy::problem {
@@ -25,9 +26,43 @@ class SpecReader {
 
   [[noreturn]] void Fail(const toml::node* node, const std::string& field,
                          const std::string& problem) const {
+    FailMessage(node, fmt::format("{}: {}", field, problem));
+  }
+
+  // A key's value against its rule: "spec FILE:LINE: section.key = value: rule", option_check.h's
+  // form with the spec key as the field.
+  [[noreturn]] void FailValue(const toml::node* node, const std::string& key,
+                              const std::string& value, const std::string& rule) const {
+    FailMessage(node, OptionMessage(key, value, rule));
+  }
+
+  // A section checked by its options struct: the struct's "Struct.field = value: rule" is told
+  // as the spec key the user wrote ("noise.carpet_depth = -1: must be > 0"), by `keys` from
+  // "Struct.field" to the key; a field without a key is told as it is, after the section.
+  [[noreturn]] void FailSection(const toml::table& table, const std::string& section,
+                                const std::string& why,
+                                const std::map<std::string, std::string>& keys) const {
+    const auto eq = why.find(" = ");
+    if (eq != std::string::npos) {
+      std::string name = why.substr(0, eq);
+      std::string index;  // "[2]" of "vibration_weights[2]"
+      if (const auto bracket = name.find('['); bracket != std::string::npos) {
+        index = name.substr(bracket);
+        name = name.substr(0, bracket);
+      }
+      if (const auto it = keys.find(name); it != keys.end()) {
+        const toml::node* node = table.get(it->second);
+        FailMessage(node != nullptr ? node : &table,
+                    section + "." + it->second + index + why.substr(eq));
+      }
+    }
+    Fail(&table, section, why);
+  }
+
+  [[noreturn]] void FailMessage(const toml::node* node, const std::string& message) const {
     const int line = node != nullptr ? static_cast<int>(node->source().begin.line) : 0;
-    if (line > 0) throw SpecError(fmt::format("spec {}:{}: {}: {}", source_, line, field, problem));
-    throw SpecError(fmt::format("spec {}: {}: {}", source_, field, problem));
+    if (line > 0) throw SpecError(fmt::format("spec {}:{}: {}", source_, line, message));
+    throw SpecError(fmt::format("spec {}: {}", source_, message));
   }
 
   // Rejects keys a table does not know, suggesting the nearest known one.
@@ -264,7 +299,9 @@ void ReadEgo(const SpecReader& reader, const toml::table& ego, EgoSpec* out) {
   auto integer = [&](const char* key, int lo, int hi, int fallback) {
     const std::int64_t v = reader.Integer(ego, p, key, false, fallback);
     if (v < lo || v > hi) {
-      reader.Fail(ego.get(key), p + key, fmt::format("{} is not between {} and {}", v, lo, hi));
+      reader.FailValue(
+          ego.get(key), p + key, OptionValue(v),
+          "not in " + IntervalText(std::to_string(lo), std::to_string(hi), false, false));
     }
     return static_cast<int>(v);
   };
@@ -284,20 +321,21 @@ void ReadEgo(const SpecReader& reader, const toml::table& ego, EgoSpec* out) {
   out->min_distance = reader.Number(ego, p, "min_distance", false, out->min_distance);
   out->weight = reader.Number(ego, p, "weight", false, out->weight);
   if (!(out->wall_time_s >= 0 && out->wall_time_s <= EgoLimits::kMaxWallTimeSeconds)) {
-    reader.Fail(ego.get("wall_time_s"), p + "wall_time_s",
-                fmt::format("{} is not in [0, {}] seconds", out->wall_time_s,
-                            EgoLimits::kMaxWallTimeSeconds));
+    reader.FailValue(
+        ego.get("wall_time_s"), p + "wall_time_s", OptionValue(out->wall_time_s),
+        "not in " + IntervalText("0", fmt::format("{}", EgoLimits::kMaxWallTimeSeconds), false,
+                                 false, "seconds"));
   }
   if (!(out->ei_tolerance >= 0 && out->ei_tolerance <= 1)) {
-    reader.Fail(
-        ego.get("ei_tolerance"), p + "ei_tolerance",
-        fmt::format("{} is not in [0, 1] (a fraction of the response range)", out->ei_tolerance));
+    reader.FailValue(ego.get("ei_tolerance"), p + "ei_tolerance", OptionValue(out->ei_tolerance),
+                     "not in [0, 1] (a fraction of the response range)");
   }
   if (!(out->min_distance >= 0 && out->min_distance < 1)) {
-    reader.Fail(ego.get("min_distance"), p + "min_distance", "must be in [0, 1) (unit cube)");
+    reader.FailValue(ego.get("min_distance"), p + "min_distance", OptionValue(out->min_distance),
+                     "not in [0, 1) (unit cube)");
   }
   if (!(out->weight >= 0 && out->weight <= 1)) {
-    reader.Fail(ego.get("weight"), p + "weight", "must be in [0, 1]");
+    reader.FailValue(ego.get("weight"), p + "weight", OptionValue(out->weight), "not in [0, 1]");
   }
   if (ego.get("w_schedule") != nullptr) {
     const toml::array* array = ego.get("w_schedule")->as_array();
@@ -308,47 +346,47 @@ void ReadEgo(const SpecReader& reader, const toml::table& ego, EgoSpec* out) {
     }
     for (const auto& item : *array) {
       const std::optional<double> w = item.value<double>();
-      if (!w || !(*w >= 0 && *w <= 1))
-        reader.Fail(&item, p + "w_schedule", "weights are in [0, 1]");
+      if (!w) reader.Fail(&item, p + "w_schedule", "weights are numbers in [0, 1]");
+      if (!(*w >= 0 && *w <= 1))
+        reader.FailValue(&item, p + "w_schedule", OptionValue(*w), "weights are in [0, 1]");
       out->w_schedule.push_back(*w);
     }
   }
   out->schedule = reader.String(ego, p, "schedule", false, out->schedule);
   if (!out->schedule.empty() && out->schedule != "chapter9") {
-    reader.Fail(ego.get("schedule"), p + "schedule",
-                fmt::format("'{}' is not \"chapter9\" (use w_schedule for others)", out->schedule));
+    reader.FailValue(ego.get("schedule"), p + "schedule", OptionValue(out->schedule),
+                     "is not \"chapter9\" (use w_schedule for others)");
   }
   out->variant = reader.String(ego, p, "variant", false, out->variant);
   if (out->variant != "weif" && out->variant != "ei" && out->variant != "ga-updating") {
-    reader.Fail(ego.get("variant"), p + "variant",
-                fmt::format("'{}' is not weif, ei or ga-updating", out->variant));
+    reader.FailValue(ego.get("variant"), p + "variant", OptionValue(out->variant),
+                     "is not weif, ei or ga-updating");
   }
   out->multi_objective = reader.String(ego, p, "multi_objective", false, out->multi_objective);
   if (out->multi_objective != "ehvi" && out->multi_objective != "pareto" &&
       out->multi_objective != "parego" && out->multi_objective != "weighted-sum") {
-    reader.Fail(
-        ego.get("multi_objective"), p + "multi_objective",
-        fmt::format("'{}' is not ehvi, pareto, parego or weighted-sum", out->multi_objective));
+    reader.FailValue(ego.get("multi_objective"), p + "multi_objective",
+                     OptionValue(out->multi_objective),
+                     "is not ehvi, pareto, parego or weighted-sum");
   }
   out->surrogate = reader.String(ego, p, "surrogate", false, out->surrogate);
   if (ego.get("surrogate") != nullptr && out->surrogate != "kriging" &&
       out->surrogate != "kriging-general" && out->surrogate != "kriging-linear") {
-    reader.Fail(ego.get("surrogate"), p + "surrogate",
-                fmt::format("'{}' is not kriging, kriging-general or kriging-linear (EGO needs a "
-                            "prediction variance)",
-                            out->surrogate));
+    reader.FailValue(ego.get("surrogate"), p + "surrogate", OptionValue(out->surrogate),
+                     "is not kriging, kriging-general or kriging-linear (EGO needs a prediction "
+                     "variance)");
   }
   out->response_transform =
       reader.String(ego, p, "response_transform", false, out->response_transform);
   if (out->response_transform != "none" && out->response_transform != "auto" &&
       out->response_transform != "log" && out->response_transform != "neg-log-neg") {
-    reader.Fail(ego.get("response_transform"), p + "response_transform",
-                fmt::format("'{}' is not none, auto, log or neg-log-neg", out->response_transform));
+    reader.FailValue(ego.get("response_transform"), p + "response_transform",
+                     OptionValue(out->response_transform), "is not none, auto, log or neg-log-neg");
   }
   out->nugget = reader.String(ego, p, "nugget", false, out->nugget);
   if (out->nugget != "none" && out->nugget != "auto") {
-    reader.Fail(ego.get("nugget"), p + "nugget",
-                fmt::format("'{}' is not none or auto", out->nugget));
+    reader.FailValue(ego.get("nugget"), p + "nugget", OptionValue(out->nugget),
+                     "is not none or auto");
   }
   if (ego.get("reference_point") != nullptr) {
     const toml::array* array = ego.get("reference_point")->as_array();
@@ -397,7 +435,12 @@ void ReadFlaps(SpecReader& reader, const toml::table& table, RotorFlapSpec* out)
     for (std::size_t k = 0; k < values.size(); ++k) out->flaps[k].centre = values[k];
   }
   std::string why = rotor::CheckFlapLayout(BladeFlaps(*out, 1.0), 0.0);
-  if (!why.empty()) reader.Fail(&table, "flaps", why);
+  if (!why.empty()) {
+    reader.FailSection(table, "flaps", why,
+                       {{"TrailingEdgeFlap.chord_fraction", "chord_fraction"},
+                        {"TrailingEdgeFlap.span", "span"},
+                        {"TrailingEdgeFlap.centre", "centre"}});
+  }
   if (const toml::node* input = table.get("input")) {
     std::vector<std::string> parts;
     if (input->is_string()) {
@@ -474,7 +517,8 @@ StudySpec ParseStudySpec(std::string_view text, const std::string& source,
                             spec.name));
   }
   const std::int64_t seed = reader.Integer(*study, "study.", "seed", true);
-  if (seed < 0) reader.Fail(study->get("seed"), "study.seed", "must be >= 0");
+  if (seed < 0)
+    reader.FailValue(study->get("seed"), "study.seed", OptionValue(seed), "must be >= 0");
   spec.seed = static_cast<std::uint64_t>(seed);
   spec.description = reader.String(*study, "study.", "description", false);
 
@@ -516,8 +560,8 @@ StudySpec ParseStudySpec(std::string_view text, const std::string& source,
     if (problem->get("dimension") != nullptr) {
       const std::int64_t dimension = reader.Integer(*problem, "problem.", "dimension", true);
       if (dimension < 1 || dimension > 1000) {
-        reader.Fail(problem->get("dimension"), "problem.dimension",
-                    fmt::format("{} is not between 1 and 1000", dimension));
+        reader.FailValue(problem->get("dimension"), "problem.dimension", OptionValue(dimension),
+                         "not in [1, 1000]");
       }
       spec.dimension = static_cast<int>(dimension);
     }
@@ -530,9 +574,10 @@ StudySpec ParseStudySpec(std::string_view text, const std::string& source,
     }
     spec.command.timeout_s = reader.Number(*problem, "problem.", "timeout_s", false, 3600.0);
     if (!(spec.command.timeout_s > 0.0 && spec.command.timeout_s <= kMaxCommandTimeoutSeconds)) {
-      reader.Fail(problem->get("timeout_s"), "problem.timeout_s",
-                  fmt::format("{} is not in (0, {}] seconds", spec.command.timeout_s,
-                              kMaxCommandTimeoutSeconds));
+      reader.FailValue(problem->get("timeout_s"), "problem.timeout_s",
+                       OptionValue(spec.command.timeout_s),
+                       "not in " + IntervalText("0", fmt::format("{}", kMaxCommandTimeoutSeconds),
+                                                true, false, "seconds"));
     }
     spec.command.version = reader.String(*problem, "problem.", "version", false);
     std::string directory = reader.String(*problem, "problem.", "working_directory", false, ".");
@@ -608,8 +653,8 @@ StudySpec ParseStudySpec(std::string_view text, const std::string& source,
       *lower = (*array)[0].value<double>().value();
       *upper = (*array)[1].value<double>().value();
       if (!(*lower > 0.0 && *lower < *upper && std::isfinite(*upper))) {
-        reader.Fail(node, field,
-                    fmt::format("[{}, {}] needs 0 < lower < upper, both finite", *lower, *upper));
+        reader.FailValue(node, field, fmt::format("[{}, {}]", *lower, *upper),
+                         "needs 0 < lower < upper, both finite (1/rev)");
       }
     };
     FrequencyBounds& b = spec.structural_constraints.bounds;
@@ -623,7 +668,12 @@ StudySpec ParseStudySpec(std::string_view text, const std::string& source,
         reader.Number(*constraints, "constraints.", "resonance_clearance", false,
                       spec.structural_constraints.resonance_clearance_per_rev);
     std::string why;
-    if (!spec.structural_constraints.IsValid(&why)) reader.Fail(constraints, "constraints", why);
+    if (!spec.structural_constraints.IsValid(&why)) {
+      reader.FailSection(
+          *constraints, "constraints", why,
+          {{"StructuralConstraintOptions.resonance_clearance_per_rev", "resonance_clearance"},
+           {"StructuralConstraintOptions.autorotation_fraction", "ip_ratio_min"}});
+    }
   }
 
   if (const toml::table* noise = reader.Table(root, "noise", false)) {
@@ -667,7 +717,8 @@ StudySpec ParseStudySpec(std::string_view text, const std::string& source,
     if (noise->get("j_n_limit") != nullptr) {
       n.j_n_limit_pa = reader.Number(*noise, "noise.", "j_n_limit", false, 0.0);
       if (!(n.j_n_limit_pa > 0.0)) {
-        reader.Fail(noise->get("j_n_limit"), "noise.j_n_limit", "must be > 0 (Pa)");
+        reader.FailValue(noise->get("j_n_limit"), "noise.j_n_limit", OptionValue(n.j_n_limit_pa),
+                         "must be > 0 Pa");
       }
     }
     if (const toml::node* mic = noise->get("microphone")) {
@@ -680,7 +731,20 @@ StudySpec ParseStudySpec(std::string_view text, const std::string& source,
       for (int c = 0; c < 3; ++c) o.microphone_radii(c) = (*array)[c].value<double>().value();
     }
     std::string why;
-    if (!n.IsValid(&why)) reader.Fail(noise, "noise", why);
+    if (!n.IsValid(&why)) {
+      reader.FailSection(*noise, "noise", why,
+                         {{"RotorNoiseSettings.path", "path"},
+                          {"RotorNoiseSettings.thickness_ratio", "thickness_ratio"},
+                          {"RotorNoiseSettings.j_n_limit_pa", "j_n_limit"},
+                          {"RotorNoiseOptions.threshold_db", "threshold_db"},
+                          {"RotorNoiseOptions.smooth_width_db", "smooth_width_db"},
+                          {"RotorNoiseOptions.microphone_radii", "microphone"},
+                          {"RotorNoiseOptions.chordwise_panels", "panels_per_side"},
+                          {"RotorNoiseOptions.samples_per_revolution", "samples_per_revolution"},
+                          {"CarpetOptions.depth_radii", "carpet_depth"},
+                          {"CarpetOptions.half_width_radii", "carpet_half_width"},
+                          {"CarpetOptions.points_per_side", "carpet_points"}});
+    }
   }
 
   if (const toml::table* flaps = reader.Table(root, "flaps", false)) {
@@ -724,7 +788,14 @@ StudySpec ParseStudySpec(std::string_view text, const std::string& source,
         a.vibration_weights[i] = (*array)[i].value<double>().value();
     }
     std::string why;
-    if (!a.IsValid(&why)) reader.Fail(active, "active", why);
+    if (!a.IsValid(&why)) {
+      std::map<std::string, std::string> keys;
+      for (const char* key : {"control", "w_alpha", "updates", "relaxation", "flap_limit_deg",
+                              "limit_band", "identification_step_deg", "vibration_weights"}) {
+        keys[std::string("RotorActiveSettings.") + key] = key;
+      }
+      reader.FailSection(*active, "active", why, keys);
+    }
   }
 
   FoldedNames column_names;  // variables and outputs share the views' columns
@@ -800,7 +871,8 @@ StudySpec ParseStudySpec(std::string_view text, const std::string& source,
     reader.CheckKeys(*queue, "queue.", {"max_attempts"});
     const std::int64_t attempts = reader.Integer(*queue, "queue.", "max_attempts", false, 3);
     if (attempts < 1 || attempts > 100) {
-      reader.Fail(queue->get("max_attempts"), "queue.max_attempts", "must be between 1 and 100");
+      reader.FailValue(queue->get("max_attempts"), "queue.max_attempts", OptionValue(attempts),
+                       "not in [1, 100]");
     }
     spec.max_attempts = static_cast<int>(attempts);
   }

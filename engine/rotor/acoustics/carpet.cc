@@ -30,7 +30,10 @@ bool CarpetOptions::IsValid(std::string* message) const {
 std::vector<Eigen::Vector3d> CarpetObservers(double rotor_radius, const CarpetOptions& options) {
   std::string message;
   if (!options.IsValid(&message)) throw InputError(message);
-  if (!(rotor_radius > 0.0)) throw InputError("CarpetObservers: rotor radius must be > 0");
+  if (!(rotor_radius > 0.0)) {
+    throw InputError(
+        OptionMessage("CarpetObservers.rotor_radius", OptionValue(rotor_radius), "must be > 0 m"));
+  }
   const int n = options.points_per_side;
   const double h = options.half_width_radii * rotor_radius;
   const double ct = std::cos(options.tilt_about_y_rad);

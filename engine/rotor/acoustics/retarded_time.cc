@@ -33,7 +33,10 @@ double SolveRetardedTime(const SourceTrajectory& trajectory, const Eigen::Vector
                          const RetardedTimeOptions& options, RetardedTimeSummary* summary) {
   std::string message;
   if (!options.IsValid(&message)) throw InputError(message);
-  if (!(sound_speed > 0.0)) throw InputError("SolveRetardedTime: sound speed must be > 0");
+  if (!(sound_speed > 0.0)) {
+    throw InputError(OptionMessage("SolveRetardedTime.sound_speed", OptionValue(sound_speed),
+                                   "must be > 0 m/s"));
+  }
   RetardedTimeSummary local;
   RetardedTimeSummary& sum = summary != nullptr ? *summary : local;
   sum = RetardedTimeSummary{};

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "engine/core/errors.h"
+#include "engine/core/option_check.h"
 #include "engine/rotor/acoustics/bpf_harmonics.h"
 #include "engine/rotor/acoustics/observer_march.h"
 
@@ -16,24 +17,26 @@ const char* ToString(AcousticPath path) {
 }
 
 bool RotorNoiseOptions::IsValid(std::string* message) const {
-  std::string m;
-  std::string sub;
-  if (!std::isfinite(threshold_db)) {
-    m = fmt::format("noise threshold_db = {} must be finite", threshold_db);
-  } else if (!(smooth_width_db > 0.0) || !std::isfinite(smooth_width_db)) {
-    m = fmt::format("noise smooth_width_db = {} must be finite and > 0", smooth_width_db);
-  } else if (!carpet.IsValid(&sub)) {
-    m = "noise carpet: " + sub;
-  } else if (!microphone_radii.allFinite()) {
-    m = "noise microphone position must be finite";
-  } else if (chordwise_panels < 2 || chordwise_panels > 256) {
-    m = fmt::format("noise panels_per_side = {} must be in [2, 256]", chordwise_panels);
-  } else if (samples_per_revolution < 64 || samples_per_revolution > 65536) {
-    m = fmt::format("noise samples_per_revolution = {} must be in [64, 65536]",
-                    samples_per_revolution);
+  const OptionCheck check("RotorNoiseOptions", message);
+  if (!std::isfinite(threshold_db))
+    return check.Fail("threshold_db", threshold_db, "must be finite");
+  if (!(smooth_width_db > 0.0) || !std::isfinite(smooth_width_db)) {
+    return check.Fail("smooth_width_db", smooth_width_db, "must be finite and > 0");
   }
-  if (!m.empty() && message != nullptr) *message = m;
-  return m.empty();
+  if (!carpet.IsValid(message)) return false;
+  if (!microphone_radii.allFinite()) {
+    return check.FailText(
+        "microphone_radii",
+        fmt::format("[{}, {}, {}]", microphone_radii(0), microphone_radii(1), microphone_radii(2)),
+        "must be finite");
+  }
+  if (chordwise_panels < 2 || chordwise_panels > 256) {
+    return check.Fail("chordwise_panels", chordwise_panels, "must be in [2, 256]");
+  }
+  if (samples_per_revolution < 64 || samples_per_revolution > 65536) {
+    return check.Fail("samples_per_revolution", samples_per_revolution, "must be in [64, 65536]");
+  }
+  return true;
 }
 
 RotorNoiseResult ComputeRotorNoise(const RotorNoiseInput& in, const RotorNoiseOptions& options) {
@@ -41,10 +44,11 @@ RotorNoiseResult ComputeRotorNoise(const RotorNoiseInput& in, const RotorNoiseOp
   if (!options.IsValid(&why)) throw InputError(why);
   if (2 * kBviLastHarmonic * in.num_blades >= options.samples_per_revolution ||
       options.samples_per_revolution % in.num_blades != 0) {
-    throw InputError(fmt::format(
-        "noise samples_per_revolution = {} must be a multiple of the {} blades and exceed {} "
-        "(twice the 40th BPF harmonic)",
-        options.samples_per_revolution, in.num_blades, 2 * kBviLastHarmonic * in.num_blades));
+    throw InputError(OptionMessage(
+        "RotorNoiseOptions.samples_per_revolution", OptionValue(options.samples_per_revolution),
+        fmt::format("must be a multiple of the {} blades and exceed {} (twice the 40th BPF "
+                    "harmonic)",
+                    in.num_blades, 2 * kBviLastHarmonic * in.num_blades)));
   }
   RotorNoiseResult r;
   r.options = options;

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "engine/core/option_check.h"
+
 namespace rotorstudy::rotor {
 namespace {
 
@@ -43,30 +45,31 @@ StallDeficits PositiveDeficits(double alpha_deg, double mach, const OneraOptions
 }  // namespace
 
 bool OneraOptions::IsValid(std::string* why) const {
-  std::ostringstream msg;
-  if (!CoefficientsFinite(lift) || !CoefficientsFinite(moment) || !CoefficientsFinite(drag)) {
-    msg << "OneraOptions.lift/moment/drag coefficients must be finite";
-  } else if (!(lift.r0 > 0.0) || !(moment.r0 > 0.0) || !(drag.r0 > 0.0)) {
-    msg << "OneraOptions.*.r0 must be > 0 (got lift " << lift.r0 << ", moment " << moment.r0
-        << ", drag " << drag.r0 << ")";
-  } else if (!(lift.a0 > 0.0) || !(moment.a0 > 0.0) || !(drag.a0 > 0.0)) {
-    msg << "OneraOptions.*.a0 must be > 0 (got lift " << lift.a0 << ", moment " << moment.a0
-        << ", drag " << drag.a0 << ")";
-  } else if (!(critical_angle_deg > 0.0 && critical_angle_deg < 90.0)) {
-    msg << "OneraOptions.critical_angle_deg = " << critical_angle_deg << " must lie in (0, 90)";
-  } else if (!(lift_delay >= 0.0) || !std::isfinite(lift_delay)) {
-    msg << "OneraOptions.lift_delay = " << lift_delay << " must be finite and >= 0";
-  } else if (!(max_angle_deg > critical_angle_deg && max_angle_deg < 90.0)) {
-    msg << "OneraOptions.max_angle_deg = " << max_angle_deg
-        << " must exceed critical_angle_deg and be < 90";
-  } else if (!std::isfinite(drag_amplitude)) {
-    msg << "OneraOptions.drag_amplitude = " << drag_amplitude << " must be finite";
-  } else if (!(max_mach >= 0.0 && max_mach < 1.0)) {
-    msg << "OneraOptions.max_mach = " << max_mach << " must lie in [0, 1)";
+  const OptionCheck check("OneraOptions", why);
+  for (const auto& [name, c] :
+       {std::pair{"lift", &lift}, std::pair{"moment", &moment}, std::pair{"drag", &drag}}) {
+    if (!CoefficientsFinite(*c)) {
+      return check.FailText(std::string(name) + ".r0/r2/a0/a2/e2",
+                            fmt::format("{}/{}/{}/{}/{}", c->r0, c->r2, c->a0, c->a2, c->e2),
+                            "must be finite");
+    }
+    if (!(c->r0 > 0.0)) return check.Fail(std::string(name) + ".r0", c->r0, "must be > 0");
+    if (!(c->a0 > 0.0)) return check.Fail(std::string(name) + ".a0", c->a0, "must be > 0");
   }
-  const std::string m = msg.str();
-  if (why != nullptr) *why = m;
-  return m.empty();
+  if (!(critical_angle_deg > 0.0 && critical_angle_deg < 90.0)) {
+    return check.Fail("critical_angle_deg", critical_angle_deg, "must be in (0, 90) deg");
+  }
+  if (!(lift_delay >= 0.0) || !std::isfinite(lift_delay)) {
+    return check.Fail("lift_delay", lift_delay, "must be finite and >= 0");
+  }
+  if (!(max_angle_deg > critical_angle_deg && max_angle_deg < 90.0)) {
+    return check.Fail("max_angle_deg", max_angle_deg, "must be in (critical_angle_deg, 90) deg");
+  }
+  if (!std::isfinite(drag_amplitude))
+    return check.Fail("drag_amplitude", drag_amplitude, "must be finite");
+  if (!(max_mach >= 0.0 && max_mach < 1.0))
+    return check.Fail("max_mach", max_mach, "must be in [0, 1)");
+  return true;
 }
 
 double OneraCriticalAngleDeg(double mach, const OneraOptions& options) {

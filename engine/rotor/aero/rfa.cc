@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "engine/core/errors.h"
+#include "engine/core/option_check.h"
 #include "engine/rotor/aero/theodorsen.h"
 
 namespace rotorstudy::rotor {
@@ -40,40 +41,34 @@ RfaComplexMatrix RfaCoefficients::Transfer(std::complex<double> s_bar) const {
 }
 
 bool RfaCoefficients::IsValid(std::string* why) const {
-  std::ostringstream msg;
+  const OptionCheck check("RfaCoefficients", why);
   if (num_lags < 0 || num_lags > kMaxRfaLags) {
-    msg << "RfaCoefficients.num_lags = " << num_lags << " must lie in [0, " << kMaxRfaLags << "]";
-  } else if (!AllFinite(c0) || !AllFinite(c1)) {
-    msg << "RfaCoefficients.c0/c1 must be finite";
-  } else {
-    for (int n = 0; n < num_lags; ++n) {
-      if (!(poles[n] > 0.0) || !std::isfinite(poles[n])) {
-        msg << "RfaCoefficients.poles[" << n << "] = " << poles[n] << " must be finite and > 0";
-        break;
-      }
-      if (!AllFinite(lag[n])) {
-        msg << "RfaCoefficients.lag[" << n << "] must be finite";
-        break;
-      }
+    return check.Fail("num_lags", num_lags, fmt::format("must be in [0, {}]", kMaxRfaLags));
+  }
+  if (!AllFinite(c0)) return check.FailText("c0", "(not finite)", "must be finite");
+  if (!AllFinite(c1)) return check.FailText("c1", "(not finite)", "must be finite");
+  for (int n = 0; n < num_lags; ++n) {
+    if (!(poles[n] > 0.0) || !std::isfinite(poles[n])) {
+      return check.Fail(fmt::format("poles[{}]", n), poles[n], "must be finite and > 0");
+    }
+    if (!AllFinite(lag[n])) {
+      return check.FailText(fmt::format("lag[{}]", n), "(not finite)", "must be finite");
     }
   }
-  const std::string m = msg.str();
-  if (why != nullptr) *why = m;
-  return m.empty();
+  return true;
 }
 
 bool JonesRfaOptions::IsValid(std::string* why) const {
-  std::ostringstream msg;
+  const OptionCheck check("JonesRfaOptions", why);
   if (!(lift_curve_slope > 0.0) || !std::isfinite(lift_curve_slope)) {
-    msg << "JonesRfaOptions.lift_curve_slope = " << lift_curve_slope << " must be finite and > 0";
-  } else if (!(max_mach >= 0.0 && max_mach < 1.0)) {
-    msg << "JonesRfaOptions.max_mach = " << max_mach << " must lie in [0, 1)";
-  } else if (plain_flap && !(flap_hinge > -1.0 && flap_hinge <= 1.0)) {
-    msg << "JonesRfaOptions.flap_hinge = " << flap_hinge << " must lie in (-1, 1] semichords";
+    return check.Fail("lift_curve_slope", lift_curve_slope, "must be finite and > 0");
   }
-  const std::string m = msg.str();
-  if (why != nullptr) *why = m;
-  return m.empty();
+  if (!(max_mach >= 0.0 && max_mach < 1.0))
+    return check.Fail("max_mach", max_mach, "must be in [0, 1)");
+  if (plain_flap && !(flap_hinge > -1.0 && flap_hinge <= 1.0)) {
+    return check.Fail("flap_hinge", flap_hinge, "must be in (-1, 1] semichords");
+  }
+  return true;
 }
 
 RfaModel RfaModel::JonesTheodorsen(const JonesRfaOptions& options) {

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "engine/core/errors.h"
+#include "engine/core/option_check.h"
 
 namespace rotorstudy::rotor {
 namespace {
@@ -17,23 +18,20 @@ constexpr double kTinySpeed = 1e-9;
 }  // namespace
 
 bool StripAeroOptions::IsValid(std::string* why) const {
-  std::ostringstream msg;
-  std::string onera_why;
+  const OptionCheck check("StripAeroOptions", why);
   if (!(profile_drag >= 0.0) || !std::isfinite(profile_drag)) {
-    msg << "StripAeroOptions.profile_drag = " << profile_drag << " must be finite and >= 0";
-  } else if (!(flap_drag_per_degree >= 0.0) || !std::isfinite(flap_drag_per_degree)) {
-    msg << "StripAeroOptions.flap_drag_per_degree = " << flap_drag_per_degree
-        << " must be finite and >= 0";
-  } else if (!(air_density > 0.0) || !std::isfinite(air_density)) {
-    msg << "StripAeroOptions.air_density = " << air_density << " must be finite and > 0";
-  } else if (!(speed_of_sound > 0.0) || !std::isfinite(speed_of_sound)) {
-    msg << "StripAeroOptions.speed_of_sound = " << speed_of_sound << " must be finite and > 0";
-  } else if (dynamic_stall && !onera.IsValid(&onera_why)) {
-    msg << "StripAeroOptions." << onera_why;
+    return check.Fail("profile_drag", profile_drag, "must be finite and >= 0");
   }
-  const std::string m = msg.str();
-  if (why != nullptr) *why = m;
-  return m.empty();
+  if (!(flap_drag_per_degree >= 0.0) || !std::isfinite(flap_drag_per_degree)) {
+    return check.Fail("flap_drag_per_degree", flap_drag_per_degree, "must be finite and >= 0");
+  }
+  if (!(air_density > 0.0) || !std::isfinite(air_density)) {
+    return check.Fail("air_density", air_density, "must be finite and > 0 kg/m^3");
+  }
+  if (!(speed_of_sound > 0.0) || !std::isfinite(speed_of_sound)) {
+    return check.Fail("speed_of_sound", speed_of_sound, "must be finite and > 0 m/s");
+  }
+  return !dynamic_stall || onera.IsValid(why);
 }
 
 GeneralizedMotion ComputeGeneralizedMotion(const StripMotion& m, const StripSection& s) {
@@ -53,16 +51,19 @@ StripAerodynamics::StripAerodynamics(const StripSection& section, RfaModel model
   std::string why;
   if (!options_.IsValid(&why)) throw InputError(why);
   if (!(section_.semichord > 0.0) || !std::isfinite(section_.semichord)) {
-    throw InputError("StripSection.semichord = " + std::to_string(section_.semichord) +
-                     " m must be finite and > 0");
+    throw InputError(OptionMessage("StripSection.semichord", OptionValue(section_.semichord),
+                                   "must be finite and > 0 m"));
   }
   if (!std::isfinite(section_.reference_axis_aft_of_quarter_chord)) {
-    throw InputError("StripSection.reference_axis_aft_of_quarter_chord must be finite");
+    throw InputError(OptionMessage("StripSection.reference_axis_aft_of_quarter_chord",
+                                   OptionValue(section_.reference_axis_aft_of_quarter_chord),
+                                   "must be finite"));
   }
   if (section_.flapped && !model_.has_flap()) {
     throw InputError(
-        "StripSection.flapped = true needs an RFA model with flap columns "
-        "(JonesRfaOptions.plain_flap or a tabulated model with has_flap)");
+        OptionMessage("StripSection.flapped", "true",
+                      "needs an RFA model with flap columns "
+                      "(JonesRfaOptions.plain_flap or a tabulated model with has_flap)"));
   }
   rows_ = model_.num_rows();
   num_rfa_states_ =

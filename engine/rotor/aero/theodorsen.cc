@@ -6,13 +6,14 @@
 #include <string>
 
 #include "engine/core/errors.h"
+#include "engine/core/option_check.h"
 
 namespace rotorstudy::rotor {
 
 std::complex<double> TheodorsenFunction(double k) {
   if (!(k >= 0.0) || !std::isfinite(k)) {
-    throw InputError("TheodorsenFunction: reduced frequency k = " + std::to_string(k) +
-                     " must be finite and >= 0");
+    throw InputError(OptionMessage("TheodorsenFunction.k", OptionValue(k),
+                                   "the reduced frequency must be finite and >= 0"));
   }
   if (k == 0.0) return {1.0, 0.0};
   const double j0 = std::cyl_bessel_j(0.0, k);
@@ -37,8 +38,8 @@ double JonesWagnerFunction(double s) {
 
 TheodorsenFlapFunctions ComputeTheodorsenFlapFunctions(double c, double a) {
   if (!(c >= -1.0 && c <= 1.0)) {
-    throw InputError("ComputeTheodorsenFlapFunctions: hinge c = " + std::to_string(c) +
-                     " semichords must lie in [-1, 1]");
+    throw InputError(OptionMessage("ComputeTheodorsenFlapFunctions.c", OptionValue(c),
+                                   "the hinge must be in [-1, 1] semichords"));
   }
   const double s = std::sqrt(std::max(0.0, 1.0 - c * c));
   const double ac = std::acos(c);

@@ -11,6 +11,7 @@
 #include <numbers>
 
 #include "engine/core/errors.h"
+#include "engine/core/option_check.h"
 #include "engine/rotor/aero/section_frames.h"
 
 namespace rotorstudy::rotor {
@@ -102,8 +103,7 @@ double BladeControls::PitchPsi2(double psi) const {
 }
 
 bool AeroelasticOptions::IsValid(std::string* why) const {
-  std::string m;
-  std::string sub;
+  const OptionCheck check("AeroelasticOptions", why);
   StripAeroOptions strip;
   strip.profile_drag = profile_drag;
   strip.air_density = air_density;
@@ -111,29 +111,32 @@ bool AeroelasticOptions::IsValid(std::string* why) const {
   strip.dynamic_stall = dynamic_stall;
   strip.onera = onera;
   if (num_strips < 2 || num_strips > 200) {
-    m = fmt::format("AeroelasticOptions.num_strips = {} must be in [2, 200]", num_strips);
-  } else if (!(root_cutout >= 0.0 && root_cutout < 0.9)) {
-    m = fmt::format("AeroelasticOptions.root_cutout = {} must be in [0, 0.9) (r/R)", root_cutout);
-  } else if (!(lift_curve_slope > 0.0) || !std::isfinite(lift_curve_slope)) {
-    m = fmt::format("AeroelasticOptions.lift_curve_slope = {} must be finite and > 0",
-                    lift_curve_slope);
-  } else if (!strip.IsValid(&sub)) {
-    m = "AeroelasticOptions: " + sub;
-  } else if (!(sub = CheckFlapLayout(flaps, root_cutout)).empty()) {
-    m = "AeroelasticOptions.flaps: " + sub;
-  } else if (std::any_of(strip_breaks.begin(), strip_breaks.end(),
-                         [&](double b) { return !(b > root_cutout && b < 1.0); })) {
-    m = fmt::format("AeroelasticOptions.strip_breaks must lie in ({}, 1) (r/R)", root_cutout);
-  } else {
-    for (const auto& [name, ratio] : modal_damping) {
-      if (!(ratio >= 0.0 && ratio < 1.0)) {
-        m = fmt::format("AeroelasticOptions.modal_damping[{}] = {} must be in [0, 1)", name, ratio);
-        break;
-      }
+    return check.Fail("num_strips", num_strips, "must be in [2, 200]");
+  }
+  if (!(root_cutout >= 0.0 && root_cutout < 0.9)) {
+    return check.Fail("root_cutout", root_cutout, "must be in [0, 0.9) (r/R)");
+  }
+  if (!(lift_curve_slope > 0.0) || !std::isfinite(lift_curve_slope)) {
+    return check.Fail("lift_curve_slope", lift_curve_slope, "must be finite and > 0");
+  }
+  // The strip options carry these fields; their message names StripAeroOptions.
+  if (!strip.IsValid(why)) return false;
+  const std::string flap_why = CheckFlapLayout(flaps, root_cutout);
+  if (!flap_why.empty()) {
+    if (why != nullptr) *why = flap_why;
+    return false;
+  }
+  for (double b : strip_breaks) {
+    if (!(b > root_cutout && b < 1.0)) {
+      return check.Fail("strip_breaks", b, fmt::format("must be in ({}, 1) (r/R)", root_cutout));
     }
   }
-  if (why != nullptr) *why = m;
-  return m.empty();
+  for (const auto& [name, ratio] : modal_damping) {
+    if (!(ratio >= 0.0 && ratio < 1.0)) {
+      return check.Fail(fmt::format("modal_damping[{}]", name), ratio, "must be in [0, 1)");
+    }
+  }
+  return true;
 }
 
 BladeAeroelasticModel::BladeAeroelasticModel(const BladeAnalysis& blade, double chord_m,
@@ -153,14 +156,20 @@ BladeAeroelasticModel::BladeAeroelasticModel(const BladeAnalysis& blade, double 
         "with BladeAnalysisOptions::build_modal_model",
         kMaxModes, n_));
   }
-  if (!(chord_m > 0.0)) throw InputError(fmt::format("chord = {} m must be > 0", chord_m));
+  if (!(chord_m > 0.0)) {
+    throw InputError(
+        OptionMessage("BladeAeroelasticModel.chord_m", OptionValue(chord_m), "must be > 0 m"));
+  }
   const BladeDefinition& def = blade_.fe->blade();
   omega_ = def.rotor_speed_rad_s;
   e1_ = def.root_offset_m;
   length_ = def.length_m;
   radius_ = e1_ + length_;
   precone_ = def.precone_rad;
-  if (!(omega_ > 0.0)) throw InputError("BladeAeroelasticModel needs a rotor speed > 0");
+  if (!(omega_ > 0.0)) {
+    throw InputError(OptionMessage("BladeDefinition.rotor_speed_rad_s", OptionValue(omega_),
+                                   "BladeAeroelasticModel needs a rotor speed > 0 rad/s"));
+  }
   {
     BladeDefinition zero = def;
     zero.pitch_rad = 0.0;
@@ -170,7 +179,10 @@ BladeAeroelasticModel::BladeAeroelasticModel(const BladeAnalysis& blade, double 
   frozen_.assign(n_, false);
   for (const std::string& name : options_.frozen_modes) {
     const int k = ModeIndex(name);
-    if (k < 0) throw InputError("AeroelasticOptions.frozen_modes: no mode named '" + name + "'");
+    if (k < 0) {
+      throw InputError(OptionMessage("AeroelasticOptions.frozen_modes", OptionValue(name),
+                                     "the modal model has no mode of this name"));
+    }
     frozen_[k] = true;
   }
 
@@ -242,10 +254,9 @@ BladeAeroelasticModel::BladeAeroelasticModel(const BladeAnalysis& blade, double 
   const int ns = options_.num_strips;
   const double r0 = options_.root_cutout * radius_;
   if (r0 < e1_) {
-    throw InputError(fmt::format(
-        "AeroelasticOptions.root_cutout = {} (r = {:.4g} m) lies inboard of the blade root at "
-        "e1 = {:.4g} m",
-        options_.root_cutout, r0, e1_));
+    throw InputError(OptionMessage(
+        "AeroelasticOptions.root_cutout", OptionValue(options_.root_cutout),
+        fmt::format("r = {:.4g} m lies inboard of the blade root at e1 = {:.4g} m", r0, e1_)));
   }
   std::vector<double> bounds(ns + 1);
   for (int k = 0; k <= ns; ++k) {

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/core/option_check.h"
+
 namespace rotorstudy::rotor {
 
 const char* ToString(FlapKind kind) { return kind == FlapKind::kServo ? "servo" : "plain"; }
@@ -42,30 +44,32 @@ bool FlapHarmonics::IsZero() const {
 }
 
 bool TrailingEdgeFlap::IsValid(std::string* why) const {
-  std::string m;
-  const std::string who = fmt::format("flap '{}'", name);
-  if (name.empty()) {
-    m = "a flap needs a name";
-  } else if (!(chord_fraction >= 0.0 && chord_fraction <= 0.5)) {
-    m = fmt::format("{}: chord_fraction = {} must be in [0, 0.5]", who, chord_fraction);
-  } else if (!(span > 0.0 && span <= 1.0)) {
-    m = fmt::format("{}: span = {} must be in (0, 1] (fraction of R)", who, span);
-  } else if (!(centre > 0.0 && centre < 1.0) || !std::isfinite(centre)) {
-    m = fmt::format("{}: centre = {} must be in (0, 1) (r/R)", who, centre);
-  } else if (!(mass_kg_m >= 0.0) || !std::isfinite(mass_kg_m)) {
-    m = fmt::format("{}: mass = {} kg/m must be finite and >= 0", who, mass_kg_m);
-  } else if (!(cg_fraction >= 0.0 && cg_fraction <= 1.0)) {
-    m = fmt::format("{}: cg_fraction = {} must be in [0, 1]", who, cg_fraction);
-  } else {
-    for (double a : input.amplitude_rad) {
-      if (!std::isfinite(a) || std::abs(a) > 0.5) {
-        m = fmt::format("{}: input amplitudes must be finite and at most 0.5 rad", who);
-        break;
-      }
+  const OptionCheck check("TrailingEdgeFlap", why);
+  const std::string who = fmt::format(" (flap '{}')", name);
+  if (name.empty()) return check.Fail("name", name, "a flap needs a name");
+  if (!(chord_fraction >= 0.0 && chord_fraction <= 0.5)) {
+    return check.Fail("chord_fraction", chord_fraction, "must be in [0, 0.5]" + who);
+  }
+  if (!(span > 0.0 && span <= 1.0)) {
+    return check.Fail("span", span, "must be in (0, 1] (fraction of R)" + who);
+  }
+  if (!(centre > 0.0 && centre < 1.0) || !std::isfinite(centre)) {
+    return check.Fail("centre", centre, "must be in (0, 1) (r/R)" + who);
+  }
+  if (!(mass_kg_m >= 0.0) || !std::isfinite(mass_kg_m)) {
+    return check.Fail("mass_kg_m", mass_kg_m, "must be finite and >= 0 kg/m" + who);
+  }
+  if (!(cg_fraction >= 0.0 && cg_fraction <= 1.0)) {
+    return check.Fail("cg_fraction", cg_fraction, "must be in [0, 1]" + who);
+  }
+  for (std::size_t i = 0; i < input.amplitude_rad.size(); ++i) {
+    const double a = input.amplitude_rad[i];
+    if (!std::isfinite(a) || std::abs(a) > 0.5) {
+      return check.Fail(fmt::format("input.amplitude_rad[{}]", i), a,
+                        "must be finite and at most 0.5 rad in magnitude" + who);
     }
   }
-  if (why != nullptr) *why = m;
-  return m.empty();
+  return true;
 }
 
 std::vector<TrailingEdgeFlap> DualServoFlaps(double m0) {
@@ -99,14 +103,20 @@ std::string CheckFlapLayout(const std::vector<TrailingEdgeFlap>& flaps, double r
     const TrailingEdgeFlap& f = flaps[i];
     if (!f.IsValid(&why)) return why;
     if (f.inner() < root_cutout - 1e-12 || f.outer() > 1.0 + 1e-12) {
-      return fmt::format("flap '{}' spans r/R = [{}, {}], outside [{}, 1] (root cutout to tip)",
-                         f.name, f.inner(), f.outer(), root_cutout);
+      return OptionMessage("TrailingEdgeFlap.centre", OptionValue(f.centre),
+                           fmt::format("flap '{}' spans r/R = [{}, {}], outside [{}, 1] (root "
+                                       "cutout to tip)",
+                                       f.name, f.inner(), f.outer(), root_cutout));
     }
     for (std::size_t j = 0; j < i; ++j) {
       const TrailingEdgeFlap& g = flaps[j];
-      if (g.name == f.name) return fmt::format("two flaps are named '{}'", f.name);
+      if (g.name == f.name) {
+        return OptionMessage("TrailingEdgeFlap.name", OptionValue(f.name),
+                             "two flaps have this name");
+      }
       if (f.inner() < g.outer() - 1e-12 && g.inner() < f.outer() - 1e-12) {
-        return fmt::format("flaps '{}' and '{}' overlap", g.name, f.name);
+        return OptionMessage("TrailingEdgeFlap.centre", OptionValue(f.centre),
+                             fmt::format("flaps '{}' and '{}' overlap", g.name, f.name));
       }
     }
   }

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "engine/core/errors.h"
+#include "engine/core/option_check.h"
 
 namespace rotorstudy::rotor {
 
@@ -15,15 +16,12 @@ FreeStreamRatios ComputeFreeStreamRatios(double v, double alpha_r, double theta_
 }
 
 bool MomentumInflowOptions::IsValid(std::string* why) const {
-  std::ostringstream msg;
+  const OptionCheck check("MomentumInflowOptions", why);
   if (!(tolerance > 0.0) || !std::isfinite(tolerance)) {
-    msg << "MomentumInflowOptions.tolerance = " << tolerance << " must be finite and > 0";
-  } else if (max_iterations < 1) {
-    msg << "MomentumInflowOptions.max_iterations = " << max_iterations << " must be >= 1";
+    return check.Fail("tolerance", tolerance, "must be finite and > 0");
   }
-  const std::string m = msg.str();
-  if (why != nullptr) *why = m;
-  return m.empty();
+  if (max_iterations < 1) return check.Fail("max_iterations", max_iterations, "must be >= 1");
+  return true;
 }
 
 MomentumInflowSummary SolveGlauertInflow(double ct, double mu, double lambda_c,

@@ -10,6 +10,7 @@
 #include <numbers>
 
 #include "engine/core/errors.h"
+#include "engine/core/option_check.h"
 #include "engine/rotor/inflow/momentum_inflow.h"
 #include "engine/rotor/response/blade_integrator.h"
 #include "engine/rotor/solvers/trim_solver.h"
@@ -509,11 +510,12 @@ ResponseTermination Solver::SolveWake(std::string* stage) {
   if (start != nullptr) {
     if (start->num_azimuths != wake_->NumAzimuths() || start->num_ages != wake_->NumAges() ||
         start->num_panels != wake_->NumStations() || start->circulation.size() != u.size()) {
-      throw InputError(fmt::format(
-          "ForwardFlightOptions.initial_wake: grid {} x {} x {} does not match the wake's {} x {} "
-          "x {}",
-          start->num_azimuths, start->num_ages, start->num_panels, wake_->NumAzimuths(),
-          wake_->NumAges(), wake_->NumStations()));
+      throw InputError(
+          OptionMessage("ForwardFlightOptions.initial_wake",
+                        fmt::format("a {} x {} x {} grid", start->num_azimuths, start->num_ages,
+                                    start->num_panels),
+                        fmt::format("must match the wake's {} x {} x {}", wake_->NumAzimuths(),
+                                    wake_->NumAges(), wake_->NumStations())));
     }
     wake_->SetDistortion(start->tip_distortion, start->inboard_distortion);
     u = start->circulation;
@@ -660,8 +662,8 @@ bool Solver::WarmStart(Eigen::VectorXd* z) {
   const bool wake = options_.inflow == ForwardInflow::kFreeWake;
   if (w.iterate.size() != nu_ || w.aero_state.size() != state_.size() ||
       w.switches.size() != switches_.size() || (wake && (w.wake == nullptr || w.wake_y.empty()))) {
-    throw InputError(
-        "ForwardFlightOptions.initial_solution: the start is of another model or inflow");
+    throw InputError(OptionMessage("ForwardFlightOptions.initial_solution", "a start",
+                                   "must be of this model and inflow"));
   }
   *z = w.iterate;
   state_ = w.aero_state;
@@ -678,7 +680,8 @@ bool Solver::WarmStart(Eigen::VectorXd* z) {
     previous_residual_ = 0.0;  // every update trimmed fully: the start is converged
     if (options_.freeze_wake) {
       if (w.inflow == nullptr) {
-        throw InputError("ForwardFlightOptions.freeze_wake: the start has no wake inflow");
+        throw InputError(OptionMessage("ForwardFlightOptions.freeze_wake", "true",
+                                       "needs a start with a wake inflow"));
       }
       table_ = *w.inflow;
       use_table_ = true;
@@ -846,44 +849,48 @@ const char* ToString(ResponseTermination t) {
 }
 
 bool ForwardFlightOptions::IsValid(std::string* why) const {
-  std::string m;
-  std::string sub;
+  const OptionCheck check("ForwardFlightOptions", why);
   if (!(azimuth_step_deg > 0.0 && azimuth_step_deg <= 10.0)) {
-    m = fmt::format("ForwardFlightOptions.azimuth_step_deg = {} must be in (0, 10]",
-                    azimuth_step_deg);
-  } else if (!(jacobian_azimuth_step_deg >= azimuth_step_deg &&
-               jacobian_azimuth_step_deg <= 10.0)) {
-    m = fmt::format(
-        "ForwardFlightOptions.jacobian_azimuth_step_deg = {} must be in [azimuth_step_deg, 10]",
-        jacobian_azimuth_step_deg);
-  } else if (!(record_azimuth_step_deg >= azimuth_step_deg) ||
-             std::abs(record_azimuth_step_deg / azimuth_step_deg -
-                      std::round(record_azimuth_step_deg / azimuth_step_deg)) > 1e-9) {
-    m = fmt::format(
-        "ForwardFlightOptions.record_azimuth_step_deg = {} must be a multiple of the step {}",
-        record_azimuth_step_deg, azimuth_step_deg);
-  } else if (max_iterations < 1 || max_jacobians < 1 || initial_revolutions < 0) {
-    m = "ForwardFlightOptions: max_iterations and max_jacobians must be >= 1, "
-        "initial_revolutions >= 0";
-  } else if (!(periodicity_tolerance > 0.0) || !(trim_tolerance > 0.0)) {
-    m = "ForwardFlightOptions: tolerances must be > 0";
-  } else if (inflow == ForwardInflow::kFreeWake && !wake.IsValid(&sub)) {
-    m = "ForwardFlightOptions.wake: " + sub;
-  } else if (!(wake_circulation_relaxation > 0.0 && wake_circulation_relaxation <= 1.0)) {
-    m = fmt::format("ForwardFlightOptions.wake_circulation_relaxation = {} must lie in (0, 1]",
-                    wake_circulation_relaxation);
-  } else if (wake_updates < 0 || relaxation_sweeps < 0 || extra_wake_updates < 0) {
-    m = "ForwardFlightOptions: wake_updates, relaxation_sweeps and extra_wake_updates must be >= "
-        "0";
-  } else if (!(wake_circulation_tolerance >= 0.0 && wake_circulation_tolerance < 1.0)) {
-    m = fmt::format("ForwardFlightOptions.wake_circulation_tolerance = {} must lie in [0, 1)",
-                    wake_circulation_tolerance);
-  } else if (wake_anderson_depth < 0 || wake_anderson_depth > 20) {
-    m = fmt::format("ForwardFlightOptions.wake_anderson_depth = {} must be in [0, 20]",
-                    wake_anderson_depth);
+    return check.Fail("azimuth_step_deg", azimuth_step_deg, "must be in (0, 10] deg");
   }
-  if (why != nullptr) *why = m;
-  return m.empty();
+  if (!(jacobian_azimuth_step_deg >= azimuth_step_deg && jacobian_azimuth_step_deg <= 10.0)) {
+    return check.Fail("jacobian_azimuth_step_deg", jacobian_azimuth_step_deg,
+                      fmt::format("must be in [azimuth_step_deg = {}, 10] deg", azimuth_step_deg));
+  }
+  if (!(record_azimuth_step_deg >= azimuth_step_deg) ||
+      std::abs(record_azimuth_step_deg / azimuth_step_deg -
+               std::round(record_azimuth_step_deg / azimuth_step_deg)) > 1e-9) {
+    return check.Fail("record_azimuth_step_deg", record_azimuth_step_deg,
+                      fmt::format("must be a multiple of azimuth_step_deg = {}", azimuth_step_deg));
+  }
+  if (max_iterations < 1) return check.Fail("max_iterations", max_iterations, "must be >= 1");
+  if (max_jacobians < 1) return check.Fail("max_jacobians", max_jacobians, "must be >= 1");
+  if (initial_revolutions < 0) {
+    return check.Fail("initial_revolutions", initial_revolutions, "must be >= 0");
+  }
+  if (!(periodicity_tolerance > 0.0)) {
+    return check.Fail("periodicity_tolerance", periodicity_tolerance, "must be > 0");
+  }
+  if (!(trim_tolerance > 0.0)) return check.Fail("trim_tolerance", trim_tolerance, "must be > 0");
+  if (inflow == ForwardInflow::kFreeWake && !wake.IsValid(why)) return false;
+  if (!(wake_circulation_relaxation > 0.0 && wake_circulation_relaxation <= 1.0)) {
+    return check.Fail("wake_circulation_relaxation", wake_circulation_relaxation,
+                      "must be in (0, 1]");
+  }
+  if (wake_updates < 0) return check.Fail("wake_updates", wake_updates, "must be >= 0");
+  if (relaxation_sweeps < 0)
+    return check.Fail("relaxation_sweeps", relaxation_sweeps, "must be >= 0");
+  if (extra_wake_updates < 0) {
+    return check.Fail("extra_wake_updates", extra_wake_updates, "must be >= 0");
+  }
+  if (!(wake_circulation_tolerance >= 0.0 && wake_circulation_tolerance < 1.0)) {
+    return check.Fail("wake_circulation_tolerance", wake_circulation_tolerance,
+                      "must be in [0, 1)");
+  }
+  if (wake_anderson_depth < 0 || wake_anderson_depth > 20) {
+    return check.Fail("wake_anderson_depth", wake_anderson_depth, "must be in [0, 20]");
+  }
+  return true;
 }
 
 ForwardFlightResult SolveForwardFlight(const BladeAeroelasticModel& model, int num_blades,
@@ -894,28 +901,36 @@ ForwardFlightResult SolveForwardFlight(const BladeAeroelasticModel& model, int n
   std::string why;
   if (!options.IsValid(&why)) throw InputError(why);
   if (!aircraft.IsValid(&why)) throw InputError(why);
-  if (num_blades < 1) throw InputError(fmt::format("num_blades = {} must be >= 1", num_blades));
-  for (double step : {options.azimuth_step_deg, options.jacobian_azimuth_step_deg}) {
+  if (num_blades < 1) {
+    throw InputError(
+        OptionMessage("SolveForwardFlight.num_blades", OptionValue(num_blades), "must be >= 1"));
+  }
+  for (const auto& [field, step] :
+       {std::pair{"azimuth_step_deg", options.azimuth_step_deg},
+        std::pair{"jacobian_azimuth_step_deg", options.jacobian_azimuth_step_deg}}) {
     if (!DividesRevolution(step, num_blades)) {
-      throw InputError(fmt::format(
-          "ForwardFlightOptions: azimuth step {} deg must divide 360 deg into a multiple of Nb = "
-          "{} steps",
-          step, num_blades));
+      throw InputError(OptionMessage(
+          std::string("ForwardFlightOptions.") + field, OptionValue(step),
+          fmt::format("must divide 360 deg into a multiple of Nb = {} steps", num_blades)));
     }
   }
   if (options.inflow == ForwardInflow::kFreeWake) {
     const double ratio = options.wake.azimuth_step_deg / options.azimuth_step_deg;
     if (std::abs(ratio - std::round(ratio)) > 1e-9) {
-      throw InputError(fmt::format(
-          "ForwardFlightOptions.wake.azimuth_step_deg = {} must be a multiple of the step {}",
-          options.wake.azimuth_step_deg, options.azimuth_step_deg));
+      throw InputError(OptionMessage(
+          "WakeSettings.azimuth_step_deg", OptionValue(options.wake.azimuth_step_deg),
+          fmt::format("must be a multiple of ForwardFlightOptions.azimuth_step_deg = {}",
+                      options.azimuth_step_deg)));
     }
   }
-  if (!(flight.speed_ratio >= 0.0 && flight.speed_ratio < 0.6) ||
-      !(std::abs(flight.flight_path_angle) < 0.5)) {
-    throw InputError(fmt::format(
-        "FlightCondition: speed ratio {} must be in [0, 0.6) and |path angle| {} rad < 0.5",
-        flight.speed_ratio, flight.flight_path_angle));
+  if (!(flight.speed_ratio >= 0.0 && flight.speed_ratio < 0.6)) {
+    throw InputError(OptionMessage("FlightCondition.speed_ratio", OptionValue(flight.speed_ratio),
+                                   "must be in [0, 0.6)"));
+  }
+  if (!(std::abs(flight.flight_path_angle) < 0.5)) {
+    throw InputError(OptionMessage("FlightCondition.flight_path_angle",
+                                   OptionValue(flight.flight_path_angle),
+                                   "must be in (-0.5, 0.5) rad"));
   }
   Solver solver(model, num_blades, reference_mass_kg_m, flight, aircraft, options, cancel);
   return solver.Run();

@@ -9,6 +9,7 @@
 #include <algorithm>
 
 #include "engine/core/errors.h"
+#include "engine/core/option_check.h"
 
 namespace rotorstudy::rotor {
 
@@ -129,16 +130,14 @@ const char* ToString(FixedPointMethod m) {
 }
 
 bool FixedPointOptions::IsValid(std::string* why) const {
-  std::string m;
-  if (max_iterations < 1) {
-    m = fmt::format("FixedPointOptions.max_iterations = {} must be >= 1", max_iterations);
-  } else if (anderson_depth < 0 || anderson_depth > 20) {
-    m = fmt::format("FixedPointOptions.anderson_depth = {} must be in [0, 20]", anderson_depth);
-  } else if (!(damping > 0.0 && damping <= 1.0)) {
-    m = fmt::format("FixedPointOptions.damping = {} must lie in (0, 1]", damping);
+  const OptionCheck check("FixedPointOptions", why);
+  if (max_iterations < 1) return check.Fail("max_iterations", max_iterations, "must be >= 1");
+  if (anderson_depth < 0 || anderson_depth > 20) {
+    return check.Fail("anderson_depth", anderson_depth, "must be in [0, 20]");
   }
-  if (why != nullptr) *why = m;
-  return m.empty();
+  if (!(damping > 0.0 && damping <= 1.0))
+    return check.Fail("damping", damping, "must be in (0, 1]");
+  return true;
 }
 
 FixedPointSummary SolveFixedPoint(std::vector<double>* u, const FixedPointMap& map,

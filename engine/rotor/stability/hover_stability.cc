@@ -11,6 +11,7 @@
 #include <numbers>
 
 #include "engine/core/errors.h"
+#include "engine/core/option_check.h"
 #include "engine/rotor/inflow/momentum_inflow.h"
 
 namespace rotorstudy::rotor {
@@ -61,26 +62,20 @@ struct EquilibriumProblem {
 }  // namespace
 
 bool HoverStabilityOptions::IsValid(std::string* why) const {
-  std::string m;
+  const OptionCheck check("HoverStabilityOptions", why);
   if (!(thrust_coefficient >= 0.0 && thrust_coefficient < 0.05)) {
-    m = fmt::format("HoverStabilityOptions.thrust_coefficient = {} must be in [0, 0.05)",
-                    thrust_coefficient);
-  } else if (num_blades < 1) {
-    m = fmt::format("HoverStabilityOptions.num_blades = {} must be >= 1", num_blades);
-  } else if (!(min_damping >= 0.0) || !std::isfinite(min_damping)) {
-    m = fmt::format("HoverStabilityOptions.min_damping = {} must be finite and >= 0", min_damping);
-  } else if (max_iterations < 1) {
-    m = fmt::format("HoverStabilityOptions.max_iterations = {} must be >= 1", max_iterations);
-  } else if (!(tolerance > 0.0)) {
-    m = fmt::format("HoverStabilityOptions.tolerance = {} must be > 0", tolerance);
-  } else if (!(jacobian_step > 0.0 && jacobian_step < 1e-2)) {
-    m = fmt::format("HoverStabilityOptions.jacobian_step = {} must be in (0, 0.01)", jacobian_step);
-  } else {
-    std::string sub;
-    if (!model.IsValid(&sub)) m = "HoverStabilityOptions.model: " + sub;
+    return check.Fail("thrust_coefficient", thrust_coefficient, "must be in [0, 0.05)");
   }
-  if (why != nullptr) *why = m;
-  return m.empty();
+  if (num_blades < 1) return check.Fail("num_blades", num_blades, "must be >= 1");
+  if (!(min_damping >= 0.0) || !std::isfinite(min_damping)) {
+    return check.Fail("min_damping", min_damping, "must be finite and >= 0");
+  }
+  if (max_iterations < 1) return check.Fail("max_iterations", max_iterations, "must be >= 1");
+  if (!(tolerance > 0.0)) return check.Fail("tolerance", tolerance, "must be > 0");
+  if (!(jacobian_step > 0.0 && jacobian_step < 1e-2)) {
+    return check.Fail("jacobian_step", jacobian_step, "must be in (0, 0.01)");
+  }
+  return model.IsValid(why);
 }
 
 const StabilityMode* HoverStabilitySummary::Find(const std::string& name) const {

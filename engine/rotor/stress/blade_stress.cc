@@ -8,16 +8,16 @@
 #include <utility>
 
 #include "engine/core/errors.h"
+#include "engine/core/option_check.h"
 
 namespace rotorstudy::rotor {
 
 bool StressOptions::IsValid(std::string* why) const {
-  std::string m;
   if (!(allowable_pa > 0.0) || !std::isfinite(allowable_pa)) {
-    m = fmt::format("StressOptions.allowable_pa = {} must be finite and > 0", allowable_pa);
+    return OptionCheck("StressOptions", why)
+        .Fail("allowable_pa", allowable_pa, "must be finite and > 0 Pa");
   }
-  if (why != nullptr) *why = m;
-  return m.empty();
+  return true;
 }
 
 StressSection MakeStressSection(double s, const ThinWalledSectionInput& in,

@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "engine/core/errors.h"
+#include "engine/core/option_check.h"
 
 namespace rotorstudy::rotor {
 
@@ -22,10 +23,13 @@ constexpr double kA4 = -0.1015;
 
 SymmetricNacaAirfoil::SymmetricNacaAirfoil(double chord_m, double thickness_ratio)
     : chord_(chord_m), thickness_ratio_(thickness_ratio) {
-  if (!(chord_m > 0.0) || !(thickness_ratio > 0.0 && thickness_ratio < 0.5)) {
+  if (!(chord_m > 0.0)) {
     throw InputError(
-        fmt::format("airfoil: chord {} m must be > 0 and thickness ratio {} in (0, 0.5)", chord_m,
-                    thickness_ratio));
+        OptionMessage("SymmetricNacaAirfoil.chord_m", OptionValue(chord_m), "must be > 0 m"));
+  }
+  if (!(thickness_ratio > 0.0 && thickness_ratio < 0.5)) {
+    throw InputError(OptionMessage("SymmetricNacaAirfoil.thickness_ratio",
+                                   OptionValue(thickness_ratio), "must be in (0, 0.5)"));
   }
 }
 

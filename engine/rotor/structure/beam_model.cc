@@ -7,30 +7,33 @@
 #include <cmath>
 
 #include "engine/core/errors.h"
+#include "engine/core/option_check.h"
 
 namespace rotorstudy::rotor {
 
 bool BeamModelOptions::IsValid(std::string* why) const {
-  auto fail = [why](std::string m) {
-    if (why != nullptr) *why = std::move(m);
-    return false;
-  };
+  const OptionCheck check("BeamModelOptions", why);
   if (node_fractions.empty() && !(num_elements >= 1 && num_elements <= 200)) {
-    return fail(fmt::format("num_elements = {} must be in 1..200", num_elements));
+    return check.Fail("num_elements", num_elements, "must be in [1, 200]");
   }
   if (!node_fractions.empty()) {
     if (node_fractions.size() < 2 || node_fractions.front() != 0.0 ||
         node_fractions.back() != 1.0) {
-      return fail("node_fractions must start at 0, end at 1 and hold at least two nodes");
+      return check.FailText("node_fractions",
+                            fmt::format("{} node(s) from {} to {}", node_fractions.size(),
+                                        node_fractions.front(), node_fractions.back()),
+                            "must start at 0, end at 1 and hold at least two nodes");
     }
     for (std::size_t i = 1; i < node_fractions.size(); ++i) {
       if (!(node_fractions[i] > node_fractions[i - 1])) {
-        return fail(fmt::format("node_fractions[{}] = {} does not increase", i, node_fractions[i]));
+        return check.Fail(
+            fmt::format("node_fractions[{}]", i), node_fractions[i],
+            fmt::format("must exceed node_fractions[{}] = {}", i - 1, node_fractions[i - 1]));
       }
     }
   }
   if (gauss_points < 1 || gauss_points > 5) {
-    return fail(fmt::format("gauss_points = {} must be in 1..5", gauss_points));
+    return check.Fail("gauss_points", gauss_points, "must be in [1, 5]");
   }
   return true;
 }
@@ -63,8 +66,8 @@ std::vector<double> DefaultNodeFractions(int num_elements, const std::vector<dou
 BeamModel::BeamModel(const BladeDefinition& blade, const BeamModelOptions& options)
     : blade_(blade), options_(options) {
   std::string why;
-  if (!blade.IsValid(&why)) throw InputError("blade definition: " + why);
-  if (!options.IsValid(&why)) throw InputError("beam model options: " + why);
+  if (!blade.IsValid(&why)) throw InputError(why);
+  if (!options.IsValid(&why)) throw InputError(why);
   const std::vector<double> fractions =
       options.node_fractions.empty() ? DefaultNodeFractions(options.num_elements, blade.breakpoints)
                                      : options.node_fractions;

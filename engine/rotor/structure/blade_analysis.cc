@@ -11,7 +11,7 @@ bool BladeAnalysisOptions::IsValid(std::string* why) const {
 
 BladeAnalysis AnalyzeBlade(const BladeDefinition& blade, const BladeAnalysisOptions& options) {
   std::string why;
-  if (!options.IsValid(&why)) throw InputError("blade analysis options: " + why);
+  if (!options.IsValid(&why)) throw InputError(why);
   BladeAnalysis out;
   auto fe = std::make_shared<const BeamModel>(blade, options.beam);
   out.fe = fe;

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/core/option_check.h"
+
 namespace rotorstudy::rotor {
 
 double PiecewiseLinear::Value(double at) const {
@@ -41,24 +43,30 @@ Eigen::Vector3d BladeDefinition::RootPositionB() const {
 }
 
 bool BladeDefinition::IsValid(std::string* why) const {
-  auto fail = [why](std::string m) {
-    if (why != nullptr) *why = std::move(m);
-    return false;
-  };
-  if (!(length_m > 0.0)) return fail(fmt::format("length_m = {} must be > 0", length_m));
-  if (!(root_offset_m >= 0.0))
-    return fail(fmt::format("root_offset_m = {} must be >= 0", root_offset_m));
-  if (!(std::abs(precone_rad) < 0.5))
-    return fail(fmt::format("precone_rad = {} must be below 0.5 rad", precone_rad));
-  if (!(rotor_speed_rad_s >= 0.0))
-    return fail(fmt::format("rotor_speed_rad_s = {} must be >= 0", rotor_speed_rad_s));
-  if (!section) return fail("section: no spanwise section function");
-  if (twist.s.size() != twist.y.size()) return fail("twist: s and y differ in length");
-  for (std::size_t i = 1; i < twist.s.size(); ++i) {
-    if (!(twist.s[i] > twist.s[i - 1])) return fail("twist: stations must increase");
+  const OptionCheck check("BladeDefinition", why);
+  if (!(length_m > 0.0)) return check.Fail("length_m", length_m, "must be > 0 m");
+  if (!(root_offset_m >= 0.0)) return check.Fail("root_offset_m", root_offset_m, "must be >= 0 m");
+  if (!(std::abs(precone_rad) < 0.5)) {
+    return check.Fail("precone_rad", precone_rad, "must be in (-0.5, 0.5) rad");
   }
-  for (double b : breakpoints) {
-    if (!(b > 0.0 && b < 1.0)) return fail(fmt::format("breakpoints: {} is not inside (0, 1)", b));
+  if (!(rotor_speed_rad_s >= 0.0)) {
+    return check.Fail("rotor_speed_rad_s", rotor_speed_rad_s, "must be >= 0 rad/s");
+  }
+  if (!section) return check.FailText("section", "empty", "needs a spanwise section function");
+  if (twist.s.size() != twist.y.size()) {
+    return check.FailText("twist",
+                          fmt::format("{} stations, {} values", twist.s.size(), twist.y.size()),
+                          "needs one value per station");
+  }
+  for (std::size_t i = 1; i < twist.s.size(); ++i) {
+    if (!(twist.s[i] > twist.s[i - 1])) {
+      return check.Fail(fmt::format("twist.s[{}]", i), twist.s[i], "stations must increase");
+    }
+  }
+  for (std::size_t i = 0; i < breakpoints.size(); ++i) {
+    if (!(breakpoints[i] > 0.0 && breakpoints[i] < 1.0)) {
+      return check.Fail(fmt::format("breakpoints[{}]", i), breakpoints[i], "must be in (0, 1)");
+    }
   }
   return true;
 }

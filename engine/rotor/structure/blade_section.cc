@@ -8,59 +8,68 @@
 #include <vector>
 
 #include "engine/core/errors.h"
+#include "engine/core/option_check.h"
 
 namespace rotorstudy::rotor {
 
 bool SectionLayout::IsValid(std::string* why) const {
-  auto fail = [why](std::string message) {
-    if (why != nullptr) *why = std::move(message);
-    return false;
-  };
-  if (!(chord_m > 0.0)) return fail(fmt::format("chord_m = {} must be > 0", chord_m));
+  const OptionCheck check("SectionLayout", why);
+  if (!(chord_m > 0.0)) return check.Fail("chord_m", chord_m, "must be > 0 m");
   if (!(thickness_ratio > 0.0 && thickness_ratio < 0.5)) {
-    return fail(fmt::format("thickness_ratio = {} must be in (0, 0.5)", thickness_ratio));
+    return check.Fail("thickness_ratio", thickness_ratio, "must be in (0, 0.5)");
   }
   if (!(front_web_m > 0.0 && front_web_m < rear_web_m && rear_web_m < chord_m)) {
-    return fail(fmt::format("front_web_m = {} and rear_web_m = {} must satisfy 0 < x1 < x2 < chord",
-                            front_web_m, rear_web_m));
+    return check.FailText("front_web_m/rear_web_m", fmt::format("{}/{}", front_web_m, rear_web_m),
+                          fmt::format("must satisfy 0 < front < rear < chord_m = {}", chord_m));
   }
   if (aft_skin_thickness_m < 0.0) {
-    return fail(fmt::format("aft_skin_thickness_m = {} must be >= 0", aft_skin_thickness_m));
+    return check.Fail("aft_skin_thickness_m", aft_skin_thickness_m, "must be >= 0 m");
   }
   if (aft_skin_thickness_m > 0.0 && !(aft_skin_end_m > rear_web_m && aft_skin_end_m <= chord_m)) {
-    return fail(
-        fmt::format("aft_skin_end_m = {} must be in (rear_web_m, chord_m]", aft_skin_end_m));
+    return check.Fail(
+        "aft_skin_end_m", aft_skin_end_m,
+        fmt::format("must be in (rear_web_m, chord_m] = ({}, {}] m", rear_web_m, chord_m));
   }
   if (!(material.youngs_modulus_pa > 0.0 && material.shear_modulus_pa > 0.0 &&
         material.density_kg_m3 > 0.0)) {
-    return fail("material needs E > 0, G > 0 and density > 0");
+    return check.FailText("material.youngs_modulus_pa/shear_modulus_pa/density_kg_m3",
+                          fmt::format("{}/{}/{}", material.youngs_modulus_pa,
+                                      material.shear_modulus_pa, material.density_kg_m3),
+                          "must all be > 0");
   }
   if (filler_density_kg_m3 < 0.0) {
-    return fail(fmt::format("filler_density_kg_m3 = {} must be >= 0", filler_density_kg_m3));
+    return check.Fail("filler_density_kg_m3", filler_density_kg_m3, "must be >= 0 kg/m^3");
   }
-  if (te_spline_area_m2 < 0.0 || (te_spline_area_m2 > 0.0 && !(te_spline_position_m > rear_web_m &&
-                                                               te_spline_position_m < chord_m))) {
-    return fail(
-        fmt::format("te_spline_area_m2 = {} must be >= 0 and te_spline_position_m = {} within "
-                    "(rear_web_m, chord_m)",
-                    te_spline_area_m2, te_spline_position_m));
+  if (te_spline_area_m2 < 0.0) {
+    return check.Fail("te_spline_area_m2", te_spline_area_m2, "must be >= 0 m^2");
   }
-  for (const FixedMass& fm : fixed_masses) {
-    if (!(fm.mass_kg_m >= 0.0) || !(fm.chord_position_m >= 0.0 && fm.chord_position_m <= chord_m)) {
-      return fail(fmt::format("fixed_masses: mass {} kg/m at {} m must be >= 0 and on the chord",
-                              fm.mass_kg_m, fm.chord_position_m));
+  if (te_spline_area_m2 > 0.0 &&
+      !(te_spline_position_m > rear_web_m && te_spline_position_m < chord_m)) {
+    return check.Fail(
+        "te_spline_position_m", te_spline_position_m,
+        fmt::format("must be in (rear_web_m, chord_m) = ({}, {}) m", rear_web_m, chord_m));
+  }
+  for (std::size_t i = 0; i < fixed_masses.size(); ++i) {
+    const FixedMass& fm = fixed_masses[i];
+    if (!(fm.mass_kg_m >= 0.0)) {
+      return check.Fail(fmt::format("fixed_masses[{}].mass_kg_m", i), fm.mass_kg_m,
+                        "must be >= 0 kg/m");
+    }
+    if (!(fm.chord_position_m >= 0.0 && fm.chord_position_m <= chord_m)) {
+      return check.Fail(fmt::format("fixed_masses[{}].chord_position_m", i), fm.chord_position_m,
+                        fmt::format("must be on the chord, in [0, {}] m", chord_m));
     }
   }
-  if (nose_points < 2 || box_points < 1 || aft_points < 1) {
-    return fail("nose_points >= 2, box_points >= 1 and aft_points >= 1 are required");
-  }
+  if (nose_points < 2) return check.Fail("nose_points", nose_points, "must be >= 2");
+  if (box_points < 1) return check.Fail("box_points", box_points, "must be >= 1");
+  if (aft_points < 1) return check.Fail("aft_points", aft_points, "must be >= 1");
   return true;
 }
 
 BladeSectionModel::BladeSectionModel(const SectionLayout& layout)
     : layout_(layout), airfoil_(layout.chord_m, layout.thickness_ratio) {
   std::string why;
-  if (!layout.IsValid(&why)) throw InputError("section layout: " + why);
+  if (!layout.IsValid(&why)) throw InputError(why);
   envelope_ = airfoil_.Moments(400);
 }
 
@@ -116,20 +125,22 @@ std::vector<Eigen::Vector2d> UpperSkin(const SymmetricNacaAirfoil& airfoil, doub
 
 ThinWalledSectionInput BladeSectionModel::BuildInput(const SectionDesign& d) const {
   const SectionLayout& L = layout_;
-  for (auto [name, value] : {std::pair{"t1", d.t1_m}, {"t2", d.t2_m}, {"t3", d.t3_m}}) {
+  for (auto [name, value] : {std::pair{"t1_m", d.t1_m}, {"t2_m", d.t2_m}, {"t3_m", d.t3_m}}) {
     if (!(value > 0.0) || !std::isfinite(value)) {
-      throw InputError(fmt::format("blade section: {} = {} m must be > 0", name, value));
+      throw InputError(OptionMessage(std::string("SectionDesign.") + name, OptionValue(value),
+                                     "must be finite and > 0 m"));
     }
   }
   if (!(d.mns_kg_m >= 0.0) || !std::isfinite(d.mns_kg_m)) {
-    throw InputError(fmt::format("blade section: mns = {} kg/m must be >= 0", d.mns_kg_m));
+    throw InputError(OptionMessage("SectionDesign.mns_kg_m", OptionValue(d.mns_kg_m),
+                                   "must be finite and >= 0 kg/m"));
   }
   const double h1 = 2.0 * airfoil_.HalfThickness(L.front_web_m);
   const double h2 = 2.0 * airfoil_.HalfThickness(L.rear_web_m);
   if (d.t1_m >= 0.5 * std::min(h1, h2)) {
-    throw InputError(
-        fmt::format("blade section: skins t1 = {} m do not fit in the airfoil depth {} m", d.t1_m,
-                    std::min(h1, h2)));
+    throw InputError(OptionMessage(
+        "SectionDesign.t1_m", OptionValue(d.t1_m),
+        fmt::format("the skins must fit in the airfoil depth {} m at the webs", std::min(h1, h2))));
   }
 
   ThinWalledSectionInput in;

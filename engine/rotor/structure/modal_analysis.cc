@@ -8,6 +8,8 @@
 #include <limits>
 #include <numbers>
 
+#include "engine/core/option_check.h"
+
 namespace rotorstudy::rotor {
 
 std::string_view ToString(ModeType type) {
@@ -147,13 +149,9 @@ FreeVibrationSummary SolveFreeVibration(const BeamModel& model, const Eigen::Vec
 
 bool ModalSelection::IsValid(std::string* why) const {
   if (flap < 0 || lag < 0 || torsion < 0 || axial < 0 || flap + lag + torsion + axial == 0) {
-    if (why != nullptr) {
-      *why = fmt::format(
-          "modal selection flap = {}, lag = {}, torsion = {}, axial = {}: counts "
-          "must be >= 0 and not all zero",
-          flap, lag, torsion, axial);
-    }
-    return false;
+    return OptionCheck("ModalSelection", why)
+        .FailText("flap/lag/torsion/axial", fmt::format("{}/{}/{}/{}", flap, lag, torsion, axial),
+                  "counts must be >= 0 and not all zero");
   }
   return true;
 }

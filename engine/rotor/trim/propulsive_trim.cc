@@ -6,24 +6,28 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/core/option_check.h"
+
 namespace rotorstudy::rotor {
 
 bool AircraftParameters::IsValid(std::string* why) const {
-  std::string m;
+  const OptionCheck check("AircraftParameters", why);
   if (!(weight_coefficient > 0.0 && weight_coefficient < 0.05)) {
-    m = fmt::format("AircraftParameters.weight_coefficient = {} must be in (0, 0.05)",
-                    weight_coefficient);
-  } else if (!(fuselage_drag_coefficient >= 0.0) || !std::isfinite(fuselage_drag_coefficient)) {
-    m = fmt::format("AircraftParameters.fuselage_drag_coefficient = {} must be finite and >= 0",
-                    fuselage_drag_coefficient);
-  } else if (!(tail_rotor_arm > 0.0) || !std::isfinite(tail_rotor_arm)) {
-    m = fmt::format("AircraftParameters.tail_rotor_arm = {} must be finite and > 0 (R)",
-                    tail_rotor_arm);
-  } else if (!std::isfinite(xfa + zfa + xfc + zfc + tail_rotor_height)) {
-    m = "AircraftParameters offsets must be finite";
+    return check.Fail("weight_coefficient", weight_coefficient, "must be in (0, 0.05)");
   }
-  if (why != nullptr) *why = m;
-  return m.empty();
+  if (!(fuselage_drag_coefficient >= 0.0) || !std::isfinite(fuselage_drag_coefficient)) {
+    return check.Fail("fuselage_drag_coefficient", fuselage_drag_coefficient,
+                      "must be finite and >= 0");
+  }
+  if (!(tail_rotor_arm > 0.0) || !std::isfinite(tail_rotor_arm)) {
+    return check.Fail("tail_rotor_arm", tail_rotor_arm, "must be finite and > 0 (R)");
+  }
+  for (const auto& [field, value] :
+       {std::pair{"xfa", xfa}, std::pair{"zfa", zfa}, std::pair{"xfc", xfc}, std::pair{"zfc", zfc},
+        std::pair{"tail_rotor_height", tail_rotor_height}}) {
+    if (!std::isfinite(value)) return check.Fail(field, value, "must be finite");
+  }
+  return true;
 }
 
 const char* TrimResidualName(int index) {

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "engine/core/errors.h"
+#include "engine/core/option_check.h"
 
 namespace rotorstudy::rotor {
 namespace {
@@ -19,57 +20,64 @@ bool Finite(double x) { return std::isfinite(x); }
 }  // namespace
 
 bool WakeSettings::IsValid(std::string* why) const {
-  std::ostringstream msg;
-  std::string core_why;
+  const OptionCheck check("WakeSettings", why);
   const double per_rev = azimuth_step_deg > 0.0 ? 360.0 / azimuth_step_deg : 0.0;
   const long j = std::lround(per_rev);
-  if (num_blades < 1) {
-    msg << "WakeSettings.num_blades = " << num_blades << " must be >= 1";
-  } else if (!(azimuth_step_deg > 0.0) || std::abs(per_rev - static_cast<double>(j)) > 1e-9 ||
-             j < 4) {
-    msg << "WakeSettings.azimuth_step_deg = " << azimuth_step_deg
-        << " must divide 360 into an integer number (>= 4) of steps";
-  } else if (j % num_blades != 0) {
-    msg << "WakeSettings.azimuth_step_deg = " << azimuth_step_deg << " gives " << j
-        << " steps per revolution, not a multiple of num_blades = " << num_blades;
-  } else if (!(wake_revolutions > 0.0) || !Finite(wake_revolutions) ||
-             std::lround(wake_revolutions * j) < 1) {
-    msg << "WakeSettings.wake_revolutions = " << wake_revolutions
-        << " must be finite and > 0 (at least one azimuth step)";
-  } else if (near_wake_steps < 0 || near_wake_steps > std::lround(wake_revolutions * j)) {
-    msg << "WakeSettings.near_wake_steps = " << near_wake_steps
-        << " must lie in [0, number of wake age steps]";
-  } else if (!(chord > 0.0) || !Finite(chord)) {
-    msg << "WakeSettings.chord = " << chord << " m must be finite and > 0";
-  } else if (!(tip_core_radius_chords > 0.0) || !Finite(tip_core_radius_chords)) {
-    msg << "WakeSettings.tip_core_radius_chords = " << tip_core_radius_chords
-        << " must be finite and > 0";
-  } else if (!(near_wake_core_radius_chords > 0.0) || !Finite(near_wake_core_radius_chords)) {
-    msg << "WakeSettings.near_wake_core_radius_chords = " << near_wake_core_radius_chords
-        << " must be finite and > 0";
-  } else if (!(core_growth >= 0.0) || !Finite(core_growth)) {
-    msg << "WakeSettings.core_growth = " << core_growth << " m^2/s must be finite and >= 0";
-  } else if (!core.IsValid(&core_why)) {
-    msg << "WakeSettings." << core_why;
-  } else if (!(dual_peak_fraction >= 0.0) || !Finite(dual_peak_fraction)) {
-    msg << "WakeSettings.dual_peak_fraction = " << dual_peak_fraction << " must be finite and >= 0";
-  } else if (!(dual_peak_blend >= 0.0 && dual_peak_blend <= 1.0)) {
-    msg << "WakeSettings.dual_peak_blend = " << dual_peak_blend << " must lie in [0, 1]";
-  } else if (!(rollup_gradient_threshold >= 0.0) || !Finite(rollup_gradient_threshold)) {
-    msg << "WakeSettings.rollup_gradient_threshold = " << rollup_gradient_threshold
-        << " must be finite and >= 0";
-  } else if (!(distortion_core_radius_chords >= 0.0) || !Finite(distortion_core_radius_chords)) {
-    msg << "WakeSettings.distortion_core_radius_chords = " << distortion_core_radius_chords
-        << " must be finite and >= 0";
-  } else if (!(free_wake_revolutions >= 0.0) || !Finite(free_wake_revolutions)) {
-    msg << "WakeSettings.free_wake_revolutions = " << free_wake_revolutions
-        << " must be finite and >= 0";
-  } else if (!(relaxation_factor > 0.0 && relaxation_factor <= 1.0)) {
-    msg << "WakeSettings.relaxation_factor = " << relaxation_factor << " must lie in (0, 1]";
+  if (num_blades < 1) return check.Fail("num_blades", num_blades, "must be >= 1");
+  if (!(azimuth_step_deg > 0.0) || std::abs(per_rev - static_cast<double>(j)) > 1e-9 || j < 4) {
+    return check.Fail("azimuth_step_deg", azimuth_step_deg,
+                      "must divide 360 deg into an integer number (>= 4) of steps");
   }
-  const std::string m = msg.str();
-  if (why != nullptr) *why = m;
-  return m.empty();
+  if (j % num_blades != 0) {
+    return check.Fail(
+        "azimuth_step_deg", azimuth_step_deg,
+        fmt::format("gives {} steps per revolution, not a multiple of num_blades = {}", j,
+                    num_blades));
+  }
+  if (!(wake_revolutions > 0.0) || !Finite(wake_revolutions) ||
+      std::lround(wake_revolutions * j) < 1) {
+    return check.Fail("wake_revolutions", wake_revolutions,
+                      "must be finite and > 0 (at least one azimuth step)");
+  }
+  if (near_wake_steps < 0 || near_wake_steps > std::lround(wake_revolutions * j)) {
+    return check.Fail(
+        "near_wake_steps", near_wake_steps,
+        fmt::format("must be in [0, {}] (the wake age steps)", std::lround(wake_revolutions * j)));
+  }
+  if (!(chord > 0.0) || !Finite(chord))
+    return check.Fail("chord", chord, "must be finite and > 0 m");
+  if (!(tip_core_radius_chords > 0.0) || !Finite(tip_core_radius_chords)) {
+    return check.Fail("tip_core_radius_chords", tip_core_radius_chords, "must be finite and > 0");
+  }
+  if (!(near_wake_core_radius_chords > 0.0) || !Finite(near_wake_core_radius_chords)) {
+    return check.Fail("near_wake_core_radius_chords", near_wake_core_radius_chords,
+                      "must be finite and > 0");
+  }
+  if (!(core_growth >= 0.0) || !Finite(core_growth)) {
+    return check.Fail("core_growth", core_growth, "must be finite and >= 0 m^2/s");
+  }
+  if (!core.IsValid(why)) return false;
+  if (!(dual_peak_fraction >= 0.0) || !Finite(dual_peak_fraction)) {
+    return check.Fail("dual_peak_fraction", dual_peak_fraction, "must be finite and >= 0");
+  }
+  if (!(dual_peak_blend >= 0.0 && dual_peak_blend <= 1.0)) {
+    return check.Fail("dual_peak_blend", dual_peak_blend, "must be in [0, 1]");
+  }
+  if (!(rollup_gradient_threshold >= 0.0) || !Finite(rollup_gradient_threshold)) {
+    return check.Fail("rollup_gradient_threshold", rollup_gradient_threshold,
+                      "must be finite and >= 0");
+  }
+  if (!(distortion_core_radius_chords >= 0.0) || !Finite(distortion_core_radius_chords)) {
+    return check.Fail("distortion_core_radius_chords", distortion_core_radius_chords,
+                      "must be finite and >= 0");
+  }
+  if (!(free_wake_revolutions >= 0.0) || !Finite(free_wake_revolutions)) {
+    return check.Fail("free_wake_revolutions", free_wake_revolutions, "must be finite and >= 0");
+  }
+  if (!(relaxation_factor > 0.0 && relaxation_factor <= 1.0)) {
+    return check.Fail("relaxation_factor", relaxation_factor, "must be in (0, 1]");
+  }
+  return true;
 }
 
 int WakeSettings::NumAzimuths() const {
@@ -87,19 +95,19 @@ int WakeSettings::NumFreeAges() const {
 }
 
 bool WakeFlightState::IsValid(std::string* why) const {
-  std::ostringstream msg;
-  if (!(omega > 0.0) || !Finite(omega)) {
-    msg << "WakeFlightState.omega = " << omega << " rad/s must be finite and > 0";
-  } else if (!(radius > 0.0) || !Finite(radius)) {
-    msg << "WakeFlightState.radius = " << radius << " m must be finite and > 0";
-  } else if (!(advance_ratio >= 0.0) || !Finite(advance_ratio)) {
-    msg << "WakeFlightState.advance_ratio = " << advance_ratio << " must be finite and >= 0";
-  } else if (!Finite(climb_inflow) || !Finite(mean_induced_inflow)) {
-    msg << "WakeFlightState.climb_inflow and mean_induced_inflow must be finite";
+  const OptionCheck check("WakeFlightState", why);
+  if (!(omega > 0.0) || !Finite(omega))
+    return check.Fail("omega", omega, "must be finite and > 0 rad/s");
+  if (!(radius > 0.0) || !Finite(radius))
+    return check.Fail("radius", radius, "must be finite and > 0 m");
+  if (!(advance_ratio >= 0.0) || !Finite(advance_ratio)) {
+    return check.Fail("advance_ratio", advance_ratio, "must be finite and >= 0");
   }
-  const std::string m = msg.str();
-  if (why != nullptr) *why = m;
-  return m.empty();
+  if (!Finite(climb_inflow)) return check.Fail("climb_inflow", climb_inflow, "must be finite");
+  if (!Finite(mean_induced_inflow)) {
+    return check.Fail("mean_induced_inflow", mean_induced_inflow, "must be finite");
+  }
+  return true;
 }
 
 BladeLiftingLine RigidBladeLiftingLine(const std::vector<double>& radii, int num_azimuths,

@@ -3,16 +3,15 @@
 
 #include <sstream>
 
+#include "engine/core/option_check.h"
+
 namespace rotorstudy::rotor {
 
 bool VortexCore::IsValid(std::string* why) const {
-  std::ostringstream msg;
   if (model == VortexCoreModel::kVatistas && !(vatistas_n >= 1.0 && std::isfinite(vatistas_n))) {
-    msg << "VortexCore.vatistas_n = " << vatistas_n << " must be finite and >= 1";
+    return OptionCheck("VortexCore", why).Fail("vatistas_n", vatistas_n, "must be finite and >= 1");
   }
-  const std::string m = msg.str();
-  if (why != nullptr) *why = m;
-  return m.empty();
+  return true;
 }
 
 }  // namespace rotorstudy::rotor

@@ -251,7 +251,7 @@ int StratumIndex(double u, int strata) {
 
 double PhiP(const Eigen::MatrixXd& points, double p) {
   if (!(p > 0.0 && std::isfinite(p))) {
-    throw InputError(fmt::format("PhiP: p = {} must be finite and > 0", p));
+    throw InputError(OptionMessage("PhiP.p", OptionValue(p), "must be finite and > 0"));
   }
   const Eigen::Index n = points.rows();
   if (n < 2) return 0.0;
@@ -347,7 +347,9 @@ OlhDesign AugmentLatinHypercube(const Eigen::MatrixXd& existing, int m, std::uin
   const int n0 = static_cast<int>(existing.rows());
   const int d = static_cast<int>(existing.cols());
   if (d < 1) throw InputError("AugmentLatinHypercube: the existing design has no columns");
-  if (m < 0) throw InputError(fmt::format("AugmentLatinHypercube: m = {} must be >= 0", m));
+  if (m < 0) {
+    throw InputError(OptionMessage("AugmentLatinHypercube.m", OptionValue(m), "must be >= 0"));
+  }
   if (static_cast<long long>(n0) + m > kMaxOlhPoints) {
     throw InputError(fmt::format("AugmentLatinHypercube: {} existing and {} new points exceed {}",
                                  n0, m, kMaxOlhPoints));

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "engine/core/errors.h"
+#include "engine/core/option_check.h"
 
 namespace rotorstudy::sbo {
 
@@ -36,11 +37,11 @@ double PhiPTerm(double d2_ratio, double p) { return InverseRatioPower(1.0 / d2_r
 PhiPTracker::PhiPTracker(Eigen::MatrixXd points, int first_movable, double p)
     : x_(std::move(points)), first_movable_(first_movable), p_(p) {
   if (!(p >= 1.0 && p <= 100.0)) {
-    throw InputError(fmt::format("phi_p tracker: p = {} must be in [1, 100]", p));
+    throw InputError(OptionMessage("PhiPTracker.p", OptionValue(p), "must be in [1, 100]"));
   }
   if (first_movable < 0 || first_movable > rows()) {
-    throw InputError(
-        fmt::format("phi_p tracker: first_movable = {} must be in [0, {}]", first_movable, rows()));
+    throw InputError(OptionMessage("PhiPTracker.first_movable", OptionValue(first_movable),
+                                   fmt::format("must be in [0, {}]", rows())));
   }
   if (!x_.allFinite()) throw InputError("phi_p tracker: every coordinate must be finite");
   const int n = rows();

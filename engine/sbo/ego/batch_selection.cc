@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "engine/core/errors.h"
+#include "engine/core/option_check.h"
 
 namespace rotorstudy::sbo {
 
@@ -14,8 +15,8 @@ DistinctPredicate CoordinateTolerancePredicate(std::vector<double> unit_toleranc
   if (unit_tolerances.empty()) throw InputError("distinctness: no coordinate tolerances given");
   for (std::size_t k = 0; k < unit_tolerances.size(); ++k)
     if (!(unit_tolerances[k] > 0.0))
-      throw InputError(
-          fmt::format("distinctness: tolerance[{}] = {} must be > 0", k, unit_tolerances[k]));
+      throw InputError(OptionMessage(fmt::format("CoordinateTolerancePredicate.tolerances[{}]", k),
+                                     OptionValue(unit_tolerances[k]), "must be > 0"));
   return [tol = std::move(unit_tolerances)](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
     for (std::size_t k = 0; k < tol.size(); ++k) {
       const auto i = static_cast<Eigen::Index>(k);

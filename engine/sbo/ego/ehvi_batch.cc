@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "engine/core/errors.h"
+#include "engine/core/option_check.h"
 #include "engine/core/seed.h"
 #include "engine/sbo/ego/ego_models.h"
 #include "engine/sbo/ego/ehvi.h"
@@ -22,14 +23,12 @@
 namespace rotorstudy::sbo {
 
 bool EhviEgoSettings::IsValid(std::string* why) const {
-  auto fail = [&](const std::string& m) {
-    if (why) *why = m;
-    return false;
-  };
+  const OptionCheck check("EhviEgoSettings", why);
   if (!ego.IsValid(why)) return false;
-  if (max_boxes < 1) return fail(fmt::format("ehvi.max_boxes = {} must be >= 1", max_boxes));
-  if (monte_carlo_samples < 1)
-    return fail(fmt::format("ehvi.monte_carlo_samples = {} must be >= 1", monte_carlo_samples));
+  if (max_boxes < 1) return check.Fail("max_boxes", max_boxes, "must be >= 1");
+  if (monte_carlo_samples < 1) {
+    return check.Fail("monte_carlo_samples", monte_carlo_samples, "must be >= 1");
+  }
   return true;
 }
 

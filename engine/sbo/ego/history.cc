@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "engine/core/errors.h"
+#include "engine/core/option_check.h"
 
 namespace rotorstudy::sbo {
 
@@ -109,11 +110,11 @@ History WeightedSumHistory(const History& history, const Eigen::VectorXd& weight
   double sum = 0.0;
   for (int i = 0; i < m; ++i) {
     if (!(weights[i] >= 0.0 && weights[i] <= 1.0))
-      throw InputError(
-          fmt::format("weighted sum: weight[{}] = {} must be in [0, 1]", i, weights[i]));
+      throw InputError(OptionMessage(fmt::format("WeightedSum.weights[{}]", i),
+                                     OptionValue(weights[i]), "must be in [0, 1]"));
     if (!std::isfinite(baseline[i]) || baseline[i] == 0.0)
-      throw InputError(fmt::format("weighted sum: baseline[{}] = {} must be finite and nonzero", i,
-                                   baseline[i]));
+      throw InputError(OptionMessage(fmt::format("WeightedSum.baseline[{}]", i),
+                                     OptionValue(baseline[i]), "must be finite and nonzero"));
     sum += weights[i];
   }
   if (std::abs(sum - 1.0) > 1e-12)
@@ -130,7 +131,9 @@ History WeightedSumHistory(const History& history, const Eigen::VectorXd& weight
 }
 
 std::vector<double> WeightGrid(int points) {
-  if (points < 2) throw InputError(fmt::format("weight grid: points = {} must be >= 2", points));
+  if (points < 2) {
+    throw InputError(OptionMessage("WeightGrid.points", OptionValue(points), "must be >= 2"));
+  }
   std::vector<double> w(static_cast<std::size_t>(points));
   for (int i = 0; i < points; ++i)
     w[static_cast<std::size_t>(i)] = static_cast<double>(i) / static_cast<double>(points - 1);

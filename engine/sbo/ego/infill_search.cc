@@ -12,43 +12,34 @@
 #include <numeric>
 
 #include "engine/core/errors.h"
+#include "engine/core/option_check.h"
 #include "engine/core/seed.h"
 
 namespace rotorstudy::sbo {
 
 bool InfillSearchOptions::IsValid(std::string* why) const {
-  auto fail = [&](const std::string& m) {
-    if (why) *why = m;
-    return false;
-  };
-  if (pool_points < 0)
-    return fail(fmt::format("search.pool_points = {} must be >= 0", pool_points));
+  const OptionCheck check("InfillSearchOptions", why);
+  if (pool_points < 0) return check.Fail("pool_points", pool_points, "must be >= 0");
   if (!(perturbation_fraction >= 0.0 && perturbation_fraction <= 1.0))
-    return fail(
-        fmt::format("search.perturbation_fraction = {} must be in [0, 1]", perturbation_fraction));
+    return check.Fail("perturbation_fraction", perturbation_fraction, "must be in [0, 1]");
   if (!(perturbation_sd > 0.0) || !std::isfinite(perturbation_sd))
-    return fail(fmt::format("search.perturbation_sd = {} must be finite and > 0", perturbation_sd));
-  if (local_starts < 0)
-    return fail(fmt::format("search.local_starts = {} must be >= 0", local_starts));
+    return check.Fail("perturbation_sd", perturbation_sd, "must be finite and > 0");
+  if (local_starts < 0) return check.Fail("local_starts", local_starts, "must be >= 0");
   if (!(start_spacing >= 0.0) || !std::isfinite(start_spacing))
-    return fail(fmt::format("search.start_spacing = {} must be finite and >= 0", start_spacing));
+    return check.Fail("start_spacing", start_spacing, "must be finite and >= 0");
   if (local_max_evaluations < 0)
-    return fail(
-        fmt::format("search.local_max_evaluations = {} must be >= 0", local_max_evaluations));
+    return check.Fail("local_max_evaluations", local_max_evaluations, "must be >= 0");
   if (!(local_xtol > 0.0) || !std::isfinite(local_xtol))
-    return fail(fmt::format("search.local_xtol = {} must be finite and > 0", local_xtol));
+    return check.Fail("local_xtol", local_xtol, "must be finite and > 0");
   if (!(initial_step > 0.0 && initial_step <= 0.5))
-    return fail(fmt::format("search.initial_step = {} must be in (0, 0.5]", initial_step));
+    return check.Fail("initial_step", initial_step, "must be in (0, 0.5]");
   if (!(min_initial_step > 0.0 && min_initial_step <= initial_step))
-    return fail(fmt::format("search.min_initial_step = {} must be in (0, initial_step = {}]",
-                            min_initial_step, initial_step));
+    return check.Fail("min_initial_step", min_initial_step,
+                      fmt::format("must be in (0, initial_step = {}]", initial_step));
   if (!(maxima_min_fraction >= 0.0 && maxima_min_fraction <= 1.0))
-    return fail(
-        fmt::format("search.maxima_min_fraction = {} must be in [0, 1]", maxima_min_fraction));
-  if (believer_rescore < 1)
-    return fail(fmt::format("search.believer_rescore = {} must be >= 1", believer_rescore));
-  if (believer_starts < 0)
-    return fail(fmt::format("search.believer_starts = {} must be >= 0", believer_starts));
+    return check.Fail("maxima_min_fraction", maxima_min_fraction, "must be in [0, 1]");
+  if (believer_rescore < 1) return check.Fail("believer_rescore", believer_rescore, "must be >= 1");
+  if (believer_starts < 0) return check.Fail("believer_starts", believer_starts, "must be >= 0");
   return true;
 }
 
@@ -68,8 +59,8 @@ int InfillSearchOptions::LocalMaxEvaluations(int d) const {
 Eigen::MatrixXd CandidatePool(int d, int n, const Eigen::MatrixXd& anchors,
                               double perturbation_fraction, double perturbation_sd,
                               std::uint64_t seed) {
-  if (d < 1 || n < 0)
-    throw InputError(fmt::format("candidate pool: d = {} and n = {} must be >= 1 and >= 0", d, n));
+  if (d < 1) throw InputError(OptionMessage("CandidatePool.d", OptionValue(d), "must be >= 1"));
+  if (n < 0) throw InputError(OptionMessage("CandidatePool.n", OptionValue(n), "must be >= 0"));
   if (anchors.rows() > 0 && anchors.cols() != d)
     throw InputError(
         fmt::format("candidate pool: anchors have {} columns for d = {}", anchors.cols(), d));

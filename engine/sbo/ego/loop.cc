@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "engine/core/errors.h"
+#include "engine/core/option_check.h"
 #include "engine/core/seed.h"
 #include "engine/sbo/ego/iteration_decisions.h"
 #include "engine/sbo/pareto/hypervolume.h"
@@ -38,7 +39,8 @@ void ValidateLoop(const char* loop, int dimension, const StoppingRules& stopping
                   const WeightSchedule& schedule, const Settings& settings) {
   std::string why;
   if (dimension < 1)
-    throw InputError(fmt::format("{} loop: dimension = {} must be >= 1", loop, dimension));
+    throw InputError(
+        OptionMessage(std::string(loop) + ".dimension", OptionValue(dimension), "must be >= 1"));
   if (!stopping.IsValid(&why) || !schedule.IsValid(&why) || !settings.IsValid(&why))
     throw InputError(why);
 }
@@ -71,7 +73,8 @@ std::vector<bool> ImprovedFlags(const std::vector<IterationRecord>& iterations) 
 
 EgoLoopResult RunEgoLoop(const EgoFunction& function, const EgoLoopOptions& options,
                          std::uint64_t seed) {
-  ValidateLoop("ego", options.dimension, options.stopping, options.schedule, options.settings);
+  ValidateLoop("EgoLoopOptions", options.dimension, options.stopping, options.schedule,
+               options.settings);
   const int d = options.dimension;
   const int c = options.num_constraints;
   const int n0 = options.initial_samples > 0 ? options.initial_samples : 10 * d;
@@ -135,7 +138,8 @@ EgoLoopResult RunEgoLoop(const EgoFunction& function, const EgoLoopOptions& opti
 
 ParetoLoopResult RunParetoEgoLoop(const EgoFunction& function, const ParetoLoopOptions& options,
                                   std::uint64_t seed) {
-  ValidateLoop("pareto", options.dimension, options.stopping, options.schedule, options.settings);
+  ValidateLoop("ParetoLoopOptions", options.dimension, options.stopping, options.schedule,
+               options.settings);
   const int d = options.dimension;
   const int m = options.num_objectives;
   const int c = options.num_constraints;

@@ -13,6 +13,7 @@
 #include <pagmo/problem.hpp>
 
 #include "engine/core/errors.h"
+#include "engine/core/option_check.h"
 #include "engine/core/seed.h"
 #include "engine/sbo/ego/ego_models.h"
 #include "engine/sbo/pareto/pareto.h"
@@ -20,18 +21,14 @@
 namespace rotorstudy::sbo {
 
 bool ParetoEgoSettings::IsValid(std::string* why) const {
-  auto fail = [&](const std::string& m) {
-    if (why) *why = m;
-    return false;
-  };
+  const OptionCheck check("ParetoEgoSettings", why);
   if (!ego.IsValid(why)) return false;
   if (ego.variant == InfillVariant::kGaUpdating)
-    return fail("pareto_ego.ego.variant = ga-updating is not available; use weif or ei");
+    return check.Fail("ego.variant", "ga-updating", "is not available here; use weif or ei");
   if (nsga2_population < 8 || nsga2_population % 4 != 0)
-    return fail(fmt::format("pareto_ego.nsga2_population = {} must be a multiple of 4 and >= 8",
-                            nsga2_population));
+    return check.Fail("nsga2_population", nsga2_population, "must be a multiple of 4 and >= 8");
   if (nsga2_generations < 1)
-    return fail(fmt::format("pareto_ego.nsga2_generations = {} must be >= 1", nsga2_generations));
+    return check.Fail("nsga2_generations", nsga2_generations, "must be >= 1");
   return true;
 }
 

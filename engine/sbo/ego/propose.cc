@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "engine/core/errors.h"
+#include "engine/core/option_check.h"
 #include "engine/core/seed.h"
 #include "engine/sbo/ego/ego_models.h"
 
@@ -55,36 +56,30 @@ const char* ToString(ProposalStatus s) {
 }
 
 bool EgoSettings::IsValid(std::string* why) const {
-  auto fail = [&](const std::string& m) {
-    if (why) *why = m;
-    return false;
-  };
-  if (batch_size < 1) return fail(fmt::format("ego.batch_size = {} must be >= 1", batch_size));
-  if (!(w >= 0.0 && w <= 1.0)) return fail(fmt::format("ego.w = {} must be in [0, 1]", w));
+  const OptionCheck check("EgoSettings", why);
+  if (batch_size < 1) return check.Fail("batch_size", batch_size, "must be >= 1");
+  if (!(w >= 0.0 && w <= 1.0)) return check.Fail("w", w, "must be in [0, 1]");
   if (!(distinctness.min_distance > 0.0) || !std::isfinite(distinctness.min_distance))
-    return fail(
-        fmt::format("ego.distinctness.min_distance = {} must be finite and > 0 (unit-cube length)",
-                    distinctness.min_distance));
+    return check.Fail("distinctness.min_distance", distinctness.min_distance,
+                      "must be finite and > 0 (unit-cube length)");
   if (!(distinctness.failed_min_distance >= 0.0) ||
       !std::isfinite(distinctness.failed_min_distance))
-    return fail(fmt::format("ego.distinctness.failed_min_distance = {} must be finite and >= 0",
-                            distinctness.failed_min_distance));
+    return check.Fail("distinctness.failed_min_distance", distinctness.failed_min_distance,
+                      "must be finite and >= 0 (unit-cube length)");
   const auto& names = SurrogateTypeNames();
   if (std::find(names.begin(), names.end(), surrogate) == names.end())
-    return fail(fmt::format("ego.surrogate = '{}' is not a surrogate type", surrogate));
+    return check.Fail("surrogate", surrogate, "is not a surrogate type");
   if (variant != InfillVariant::kGaUpdating && !MakeSurrogate(surrogate)->HasVariance())
-    return fail(fmt::format(
-        "ego.surrogate = '{}' has no prediction variance; the {} criterion needs one (kriging)",
-        surrogate, ToString(variant)));
-  std::string sub;
-  if (!fit.IsValid(&sub)) return fail(fmt::format("ego.fit: {}", sub));
+    return check.Fail(
+        "surrogate", surrogate,
+        fmt::format("has no prediction variance; the {} criterion needs one (kriging)",
+                    ToString(variant)));
+  if (!fit.IsValid(why)) return false;
   if (!(feasibility_tolerance >= 0.0) || !std::isfinite(feasibility_tolerance))
-    return fail(fmt::format("ego.feasibility_tolerance = {} must be finite and >= 0",
-                            feasibility_tolerance));
+    return check.Fail("feasibility_tolerance", feasibility_tolerance, "must be finite and >= 0");
   if (!(ga_penalty > 0.0) || !std::isfinite(ga_penalty))
-    return fail(fmt::format("ego.ga_penalty = {} must be finite and > 0", ga_penalty));
-  if (!search.IsValid(&sub)) return fail(fmt::format("ego.{}", sub));
-  return true;
+    return check.Fail("ga_penalty", ga_penalty, "must be finite and > 0");
+  return search.IsValid(why);
 }
 
 namespace {

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "engine/core/errors.h"
+#include "engine/core/option_check.h"
 
 namespace rotorstudy::sbo {
 
@@ -27,21 +28,16 @@ WeightSchedule WeightSchedule::SeedChapter9() {
 }
 
 bool WeightSchedule::IsValid(std::string* why) const {
-  auto fail = [&](const std::string& m) {
-    if (why) *why = m;
-    return false;
-  };
-  if (stages.empty()) return fail("weight_schedule.stages is empty; give at least one stage");
+  const OptionCheck check("WeightSchedule", why);
+  if (stages.empty()) return check.FailText("stages", "[]", "give at least one stage");
   for (std::size_t i = 0; i < stages.size(); ++i) {
     const WeightStage& s = stages[i];
-    if (!(s.w >= 0.0 && s.w <= 1.0))
-      return fail(fmt::format("weight_schedule.stages[{}].w = {} must be in [0, 1]", i, s.w));
+    const std::string stage = fmt::format("stages[{}].", i);
+    if (!(s.w >= 0.0 && s.w <= 1.0)) return check.Fail(stage + "w", s.w, "must be in [0, 1]");
     if (s.min_iterations < 1)
-      return fail(fmt::format("weight_schedule.stages[{}].min_iterations = {} must be >= 1", i,
-                              s.min_iterations));
+      return check.Fail(stage + "min_iterations", s.min_iterations, "must be >= 1");
     if (s.max_iterations < 0)
-      return fail(fmt::format("weight_schedule.stages[{}].max_iterations = {} must be >= 0", i,
-                              s.max_iterations));
+      return check.Fail(stage + "max_iterations", s.max_iterations, "must be >= 0");
   }
   return true;
 }

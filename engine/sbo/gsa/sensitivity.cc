@@ -79,7 +79,10 @@ SobolIndices ComputeSobolIndices(const ScalarFunction& f, int dimension,
                                  const SobolOptions& options, std::uint64_t seed) {
   std::string why;
   if (!options.IsValid(&why)) throw InputError(why);
-  if (dimension < 1) throw InputError(fmt::format("gsa: dimension {} must be >= 1", dimension));
+  if (dimension < 1) {
+    throw InputError(
+        OptionMessage("ComputeSobolIndices.dimension", OptionValue(dimension), "must be >= 1"));
+  }
   const int n = options.base_samples;
   const int d = dimension;
   Eigen::MatrixXd A, B;

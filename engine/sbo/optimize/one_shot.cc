@@ -146,7 +146,8 @@ OneShotResult OptimizeOneShot(const ScalarFunction& objective, int dimension,
   std::string why;
   if (!options.IsValid(&why)) throw InputError(why);
   if (dimension < 1)
-    throw InputError(fmt::format("one-shot: dimension {} must be >= 1", dimension));
+    throw InputError(
+        OptionMessage("OptimizeOneShot.dimension", OptionValue(dimension), "must be >= 1"));
   Problem problem{&objective, &constraints, options.penalty};
   Eigen::VectorXd x_global(dimension);
   OneShotResult r;

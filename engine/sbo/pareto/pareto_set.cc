@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "engine/core/errors.h"
+#include "engine/core/option_check.h"
 #include "engine/sbo/pareto/hypervolume.h"
 #include "engine/sbo/pareto/pareto.h"
 
@@ -44,7 +45,8 @@ ParetoSet AnalyzePareto(const Eigen::MatrixXd& F, const Eigen::VectorXd& referen
 Eigen::VectorXd NadirReference(const Eigen::MatrixXd& F, double margin,
                                const std::vector<bool>& usable) {
   if (!(margin >= 0.0) || !std::isfinite(margin))
-    throw InputError(fmt::format("pareto reference: margin = {} must be finite and >= 0", margin));
+    throw InputError(
+        OptionMessage("NadirReference.margin", OptionValue(margin), "must be finite and >= 0"));
   if (!usable.empty() && usable.size() != static_cast<std::size_t>(F.rows()))
     throw InputError(fmt::format("pareto reference: usable has {} entries for {} rows",
                                  usable.size(), F.rows()));

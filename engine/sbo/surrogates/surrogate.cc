@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "engine/core/errors.h"
+#include "engine/core/option_check.h"
 #include "engine/core/sha256.h"
 #include "engine/sbo/surrogates/ensemble.h"
 #include "engine/sbo/surrogates/kriging.h"
@@ -15,90 +16,75 @@
 
 namespace rotorstudy::sbo {
 
-namespace {
-
-bool Fail(std::string* why, const std::string& message) {
-  if (why) *why = message;
-  return false;
-}
-
-}  // namespace
-
 bool KrigingOptions::IsValid(std::string* why) const {
+  const OptionCheck check("FitOptions.kriging", why);
   if (!(std::isfinite(log10_theta_lower) && std::isfinite(log10_theta_upper) &&
         log10_theta_lower < log10_theta_upper))
-    return Fail(why, fmt::format("kriging.log10_theta_lower = {} must be finite and below "
-                                 "kriging.log10_theta_upper = {}",
-                                 log10_theta_lower, log10_theta_upper));
+    return check.Fail(
+        "log10_theta_lower", log10_theta_lower,
+        fmt::format("must be finite and below log10_theta_upper = {}", log10_theta_upper));
   if (!(p_lower > 0.0 && p_lower <= p_upper && p_upper <= 2.0))
-    return Fail(why, fmt::format("kriging.p_lower = {}, p_upper = {}: need 0 < p_lower <= p_upper "
-                                 "<= 2 (a valid correlation needs p in (0, 2])",
-                                 p_lower, p_upper));
+    return check.FailText(
+        "p_lower/p_upper", fmt::format("{}/{}", p_lower, p_upper),
+        "need 0 < p_lower <= p_upper <= 2 (a valid correlation needs p in (0, 2])");
   if (multistart_candidates < 0)
-    return Fail(
-        why, fmt::format("kriging.multistart_candidates = {} must be >= 0", multistart_candidates));
+    return check.Fail("multistart_candidates", multistart_candidates, "must be >= 0");
   if (direct_max_evaluations < 1)
-    return Fail(why, fmt::format("kriging.direct_max_evaluations = {} must be >= 1",
-                                 direct_max_evaluations));
-  if (local_starts < 0)
-    return Fail(why, fmt::format("kriging.local_starts = {} must be >= 0", local_starts));
+    return check.Fail("direct_max_evaluations", direct_max_evaluations, "must be >= 1");
+  if (local_starts < 0) return check.Fail("local_starts", local_starts, "must be >= 0");
   if (local_max_evaluations < 1)
-    return Fail(
-        why, fmt::format("kriging.local_max_evaluations = {} must be >= 1", local_max_evaluations));
+    return check.Fail("local_max_evaluations", local_max_evaluations, "must be >= 1");
   if (!(local_tolerance >= 0.0))
-    return Fail(why, fmt::format("kriging.local_tolerance = {} must be >= 0", local_tolerance));
-  if (!(max_condition > 1.0))
-    return Fail(why, fmt::format("kriging.max_condition = {} must be > 1", max_condition));
+    return check.Fail("local_tolerance", local_tolerance, "must be >= 0");
+  if (!(max_condition > 1.0)) return check.Fail("max_condition", max_condition, "must be > 1");
   if (!(log10_nugget_lower < log10_nugget_upper) || !std::isfinite(log10_nugget_lower) ||
       !std::isfinite(log10_nugget_upper))
-    return Fail(why, fmt::format("kriging.log10_nugget_lower = {} must be finite and below "
-                                 "kriging.log10_nugget_upper = {}",
-                                 log10_nugget_lower, log10_nugget_upper));
+    return check.Fail(
+        "log10_nugget_lower", log10_nugget_lower,
+        fmt::format("must be finite and below log10_nugget_upper = {}", log10_nugget_upper));
   if (!(nugget_likelihood_ratio >= 0.0) || !std::isfinite(nugget_likelihood_ratio))
-    return Fail(why, fmt::format("kriging.nugget_likelihood_ratio = {} must be finite and >= 0",
-                                 nugget_likelihood_ratio));
+    return check.Fail("nugget_likelihood_ratio", nugget_likelihood_ratio,
+                      "must be finite and >= 0");
   return true;
 }
 
 bool RbfOptions::IsValid(std::string* why) const {
+  const OptionCheck check("FitOptions.rbf", why);
   if (!(tau_lower > 0.0 && tau_lower <= tau_upper && std::isfinite(tau_upper)))
-    return Fail(why, fmt::format("rbf.tau_lower = {}, tau_upper = {}: need 0 < lower <= upper",
-                                 tau_lower, tau_upper));
-  if (grid_points < 1)
-    return Fail(why, fmt::format("rbf.grid_points = {} must be >= 1", grid_points));
+    return check.FailText("tau_lower/tau_upper", fmt::format("{}/{}", tau_lower, tau_upper),
+                          "need 0 < tau_lower <= tau_upper, finite");
+  if (grid_points < 1) return check.Fail("grid_points", grid_points, "must be >= 1");
   if (refine_iterations < 0)
-    return Fail(why, fmt::format("rbf.refine_iterations = {} must be >= 0", refine_iterations));
-  if (!(max_condition > 1.0))
-    return Fail(why, fmt::format("rbf.max_condition = {} must be > 1", max_condition));
+    return check.Fail("refine_iterations", refine_iterations, "must be >= 0");
+  if (!(max_condition > 1.0)) return check.Fail("max_condition", max_condition, "must be > 1");
   return true;
 }
 
 bool RbnnOptions::IsValid(std::string* why) const {
+  const OptionCheck check("FitOptions.rbnn", why);
   if (!(spread > 0.0 && std::isfinite(spread)))
-    return Fail(why, fmt::format("rbnn.spread = {} must be positive", spread));
+    return check.Fail("spread", spread, "must be finite and > 0");
   if (!(goal_fraction >= 0.0 && std::isfinite(goal_fraction)))
-    return Fail(why, fmt::format("rbnn.goal_fraction = {} must be >= 0", goal_fraction));
-  if (max_neurons < 0)
-    return Fail(why, fmt::format("rbnn.max_neurons = {} must be >= 0 (0: no limit)", max_neurons));
+    return check.Fail("goal_fraction", goal_fraction, "must be finite and >= 0");
+  if (max_neurons < 0) return check.Fail("max_neurons", max_neurons, "must be >= 0 (0: no limit)");
   return true;
 }
 
 bool PolynomialOptions::IsValid(std::string* why) const {
   if (!(t_threshold >= 0.0 && std::isfinite(t_threshold)))
-    return Fail(why, fmt::format("polynomial.t_threshold = {} must be >= 0", t_threshold));
+    return OptionCheck("FitOptions.polynomial", why)
+        .Fail("t_threshold", t_threshold, "must be finite and >= 0");
   return true;
 }
 
 bool EnsembleOptions::IsValid(std::string* why) const {
-  if (!(d1 < 1.0 && d1 >= 0.0))
-    return Fail(why, fmt::format("ensemble.d1 = {} must be in [0, 1) (seed Eq. 7.53)", d1));
-  if (!(d2 < 0.0))
-    return Fail(why, fmt::format("ensemble.d2 = {} must be < 0 (seed Eq. 7.53)", d2));
+  const OptionCheck check("FitOptions.ensemble", why);
+  if (!(d1 < 1.0 && d1 >= 0.0)) return check.Fail("d1", d1, "must be in [0, 1) (seed Eq. 7.53)");
+  if (!(d2 < 0.0)) return check.Fail("d2", d2, "must be < 0 (seed Eq. 7.53)");
   if (kriging_type != "kriging" && kriging_type != "kriging-general" &&
       kriging_type != "kriging-linear")
-    return Fail(why, fmt::format("ensemble.kriging_type = '{}' must be kriging, kriging-general "
-                                 "or kriging-linear",
-                                 kriging_type));
+    return check.Fail("kriging_type", kriging_type,
+                      "must be kriging, kriging-general or kriging-linear");
   return true;
 }
 
@@ -195,8 +181,8 @@ FitOptions FitOptionsFromJson(const nlohmann::json& j) {
     std::string stage = k.global_stage == GlobalStage::kDirectL ? "direct-l" : "multistart";
     ReadField(s, "kriging", "global_stage", &stage);
     if (stage != "multistart" && stage != "direct-l")
-      throw InputError(fmt::format(
-          "fit options: kriging.global_stage = '{}' must be multistart or direct-l", stage));
+      throw InputError(OptionMessage("FitOptions.kriging.global_stage", OptionValue(stage),
+                                     "must be multistart or direct-l"));
     k.global_stage = stage == "direct-l" ? GlobalStage::kDirectL : GlobalStage::kMultistart;
     ReadField(s, "kriging", "multistart_candidates", &k.multistart_candidates);
     ReadField(s, "kriging", "direct_max_evaluations", &k.direct_max_evaluations);
@@ -239,7 +225,7 @@ FitOptions FitOptionsFromJson(const nlohmann::json& j) {
     ReadField(s, "ensemble", "kriging_type", &o.ensemble.kriging_type);
   }
   std::string why;
-  if (!o.IsValid(&why)) throw InputError(fmt::format("fit options: {}", why));
+  if (!o.IsValid(&why)) throw InputError(why);
   return o;
 }
 

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "engine/core/errors.h"
+#include "engine/core/option_check.h"
 #include "engine/core/seed.h"
 
 namespace rotorstudy::sbo {
@@ -29,7 +30,8 @@ ErrorMeasures ComputeErrors(const Eigen::VectorXd& actual, const Eigen::VectorXd
     throw InputError(fmt::format("error measures: {} actual and {} predicted values", actual.size(),
                                  predicted.size()));
   if (!(normalizer > 0.0) || !std::isfinite(normalizer))
-    throw InputError(fmt::format("error measures: normalizer = {} must be positive", normalizer));
+    throw InputError(OptionMessage("ComputeErrors.normalizer", OptionValue(normalizer),
+                                   "must be finite and > 0"));
   ErrorMeasures e;
   e.count = static_cast<int>(actual.size());
   e.normalizer = normalizer;
@@ -64,7 +66,7 @@ bool LooOptions::IsValid(std::string* why) const {
 LooResult LeaveOneOut(const Surrogate& fitted, const LooOptions& options) {
   if (!fitted.IsFitted()) throw InputError("leave-one-out of a surrogate that is not fitted");
   std::string why;
-  if (!options.IsValid(&why)) throw InputError(fmt::format("leave-one-out: {}", why));
+  if (!options.IsValid(&why)) throw InputError(why);
   const Eigen::MatrixXd& X = fitted.TrainingInputs();
   const Eigen::VectorXd& y = fitted.TrainingOutputs();
   const Eigen::Index n = X.rows();

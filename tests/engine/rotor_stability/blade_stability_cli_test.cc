@@ -5,7 +5,10 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
+#include <string>
 
 #include "cli/blade_stability.h"
 #include "engine/core/errors.h"
@@ -38,12 +41,18 @@ TEST_F(BladeStabilityCli, PrintsTheMarginAndEveryModeAsJson) {
   args.json = true;
   std::ostringstream out;
   ASSERT_EQ(RunBladeStability(args, out), 0) << out.str();
-  const std::string s = out.str();
-  for (const char* key :
-       {"\"status\": \"ok\"", "\"stability_margin\": -0.00", "\"critical_mode\": \"l2\"",
-        "\"name\": \"l1\"", "\"name\": \"a1\"", "\"re_quasi_steady\"", "\"collective_deg\": 8."}) {
-    EXPECT_NE(s.find(key), std::string::npos) << key << "\n" << s;
+  const nlohmann::json j = nlohmann::json::parse(out.str());
+  EXPECT_EQ(j["status"], "ok");
+  // The leading digits as printed (a regression guard of the configuration-1 blade).
+  EXPECT_EQ(j["stability_margin"].dump().rfind("-0.00", 0), 0u) << out.str();
+  EXPECT_EQ(j["collective_deg"].dump().rfind("8.", 0), 0u) << out.str();
+  EXPECT_EQ(j["critical_mode"], "l2");
+  std::set<std::string> names;
+  for (const auto& mode : j["modes"]) {
+    names.insert(mode["name"].get<std::string>());
+    EXPECT_TRUE(mode.contains("re_quasi_steady")) << out.str();
   }
+  EXPECT_TRUE(names.count("l1") && names.count("a1")) << out.str();
 }
 
 TEST_F(BladeStabilityCli, SweepsThrustAndDrawsTheRootLocus) {

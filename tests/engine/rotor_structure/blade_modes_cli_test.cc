@@ -4,7 +4,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
+#include <utility>
 
 #include "cli/blade_modes.h"
 #include "cli/svg_plot.h"
@@ -41,12 +43,19 @@ TEST_F(BladeModesCli, PrintsTheResultNamesAsJson) {
   args.json = true;
   std::ostringstream out;
   ASSERT_EQ(RunBladeModes(args, out), 0) << out.str();
-  const std::string s = out.str();
-  for (const char* key : {"\"omega_l1\": 0.72", "\"omega_f1\": 1.12", "\"omega_t1\": 3.26",
-                          "\"freq_a1_hz\"", "\"margin_resonance\"", "\"configuration\": 2",
-                          "\"variant\": \"table9.1\"", "\"name\": \"t2\""}) {
-    EXPECT_NE(s.find(key), std::string::npos) << key << "\n" << s;
+  const nlohmann::json j = nlohmann::json::parse(out.str());
+  // The leading digits of the frequencies as printed (a regression guard of the Table 9.1 blade).
+  for (const auto& [key, digits] : {std::pair{"omega_l1", "0.72"}, std::pair{"omega_f1", "1.12"},
+                                    std::pair{"omega_t1", "3.26"}}) {
+    EXPECT_EQ(j[key].dump().rfind(digits, 0), 0u) << key << "\n" << out.str();
   }
+  EXPECT_TRUE(j["freq_a1_hz"].is_number()) << out.str();
+  EXPECT_TRUE(j.contains("margin_resonance")) << out.str();
+  EXPECT_EQ(j["configuration"], 2);
+  EXPECT_EQ(j["variant"], "table9.1");
+  bool t2 = false;
+  for (const auto& mode : j["modes"]) t2 = t2 || mode["name"] == "t2";
+  EXPECT_TRUE(t2) << out.str();
 }
 
 TEST_F(BladeModesCli, SweepsTheRotorSpeedAndDrawsAFanPlot) {
@@ -75,7 +84,7 @@ TEST_F(BladeModesCli, AnalysesAUsersBladeTable) {
   args.json = true;
   std::ostringstream out;
   ASSERT_EQ(RunBladeModes(args, out), 0) << out.str();
-  EXPECT_NE(out.str().find("\"source\": \"blade_table\""), std::string::npos);
+  EXPECT_EQ(nlohmann::json::parse(out.str())["source"], "blade_table") << out.str();
   EXPECT_NE(out.str().find("im_lag_kgm absent"), std::string::npos);
 }
 

@@ -408,7 +408,7 @@ TEST(ProposeBatch, RejectsInvalidInput) {
   EgoSettings rbf = Settings(2);
   rbf.surrogate = "rbf";  // no prediction variance: only ga-updating can use it
   EXPECT_FALSE(rbf.IsValid(&why));
-  EXPECT_NE(why.find("ego.surrogate = 'rbf'"), std::string::npos) << why;
+  EXPECT_NE(why.find("EgoSettings.surrogate = 'rbf': "), std::string::npos) << why;
   rbf.variant = InfillVariant::kGaUpdating;
   EXPECT_TRUE(rbf.IsValid(&why)) << why;
   History two = MakeHistory(5);

@@ -1,0 +1,1 @@
+rotorstudy_test(problem_option_messages_test SOURCES option_messages_test.cc LIBS rotorstudy_engine LABELS fast)
