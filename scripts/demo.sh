@@ -90,7 +90,7 @@ rs export hartmann6 --csv "$out/hartmann6.csv"
 head -3 "$out/hartmann6.csv"
 
 step "surrogates: kriging of Hartmann 6, its one-shot optimum evaluated, Sobol indices"
-fit=$(rs fit hartmann6 --surrogate kriging --response f --json | sed -E 's/^\{"id": ([0-9]+).*/\1/')
+fit=$(rs fit hartmann6 --surrogate kriging --response f --json | sed -E 's/^\{"id": ?([0-9]+).*/\1/')
 rs fits hartmann6
 rs optimize hartmann6 --fit "$fit"
 rs worker --jobs 2 --until-idle

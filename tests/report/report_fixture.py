@@ -7,6 +7,7 @@ Plots of every type are written next to it: the Pareto front, the EGO convergenc
 the root locus, the hub-load histories and the disk plots.
 """
 
+import json
 import os
 import pathlib
 import re
@@ -52,7 +53,7 @@ def build(directory):
     rs(directory, "enqueue", "fast-rotor", "--design", "baseline")
     rs(directory, "worker", "--jobs", "2", "--until-idle")
     fit = rs(directory, "fit", "hartmann6", "--surrogate", "kriging", "--response", "f", "--json")
-    fit_id = re.match(r'\{"id": (\d+)', fit.stdout).group(1)
+    fit_id = str(json.loads(fit.stdout)["id"])
     rs(directory, "gsa", "hartmann6", "--fit", fit_id, "--eliminate", "0.03", "--fix-at", "center")
     files = {}
     for study in ["branin-ego", "zdt1-ego", "hartmann6", "fast-rotor"]:
