@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include "engine/core/option_check.h"
 #include "engine/rotor/response/cvode_integrator.h"
 
 namespace rotorstudy::rotor {
@@ -20,19 +21,16 @@ const char* ToString(TimeIntegratorMethod m) {
 }
 
 bool TimeIntegration::IsValid(std::string* why) const {
-  std::string m;
+  const OptionCheck check("TimeIntegration", why);
   const int k = static_cast<int>(method);
-  if (k < 0 || k > 2) {
-    m = fmt::format("TimeIntegration.method = {} must be 0 (RK4), 1 (CVODE Adams) or 2 (BDF)", k);
-  } else if (!(relative_tolerance > 0.0 && relative_tolerance < 1e-2) ||
-             !(absolute_tolerance > 0.0 && absolute_tolerance < 1e-2)) {
-    m = fmt::format(
-        "TimeIntegration: relative_tolerance = {} and absolute_tolerance = {} must lie in (0, "
-        "0.01)",
-        relative_tolerance, absolute_tolerance);
+  if (k < 0 || k > 2) return check.Fail("method", k, "must be 0 (RK4), 1 (CVODE Adams) or 2 (BDF)");
+  if (!(relative_tolerance > 0.0 && relative_tolerance < 1e-2)) {
+    return check.Fail("relative_tolerance", relative_tolerance, "must be in (0, 0.01)");
   }
-  if (why != nullptr) *why = m;
-  return m.empty();
+  if (!(absolute_tolerance > 0.0 && absolute_tolerance < 1e-2)) {
+    return check.Fail("absolute_tolerance", absolute_tolerance, "must be in (0, 0.01)");
+  }
+  return true;
 }
 
 BladeTimeIntegrator::BladeTimeIntegrator(const BladeAeroelasticModel& model,
