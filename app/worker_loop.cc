@@ -2,11 +2,13 @@
 #include "app/worker_loop.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
@@ -15,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "app/claim_batch_size.h"
 #include "app/open_store.h"
 #include "app/periodic_task.h"
 #include "app/study_support.h"
@@ -205,10 +208,11 @@ class ProgressReporter {
   std::optional<PeriodicTask> task_;  // last: stopped before what it uses goes
 };
 
-// The claim loop proper. `held` is the claim taken and not yet written back, released or failed,
-// so that the caller can give it back when the loop ends in an exception.
+// The claim loop proper, a batch of claims at a time (app/claim_batch_size.h). `held` is the
+// batch's claims not yet written back, released or failed in a committed step, so that the caller
+// can give them back when the loop ends in an exception.
 void ClaimLoop(const WorkerOptions& options, int index, store::Connection& db,
-               std::optional<store::Claim>& held, WorkerCounts& counts) {
+               std::vector<store::Claim>& held, WorkerCounts& counts) {
   store::ClaimRequest request;
   request.study_id = StudyFilter(db, options);
   request.worker = fmt::format("w{}-{}", index, getpid());
@@ -218,26 +222,27 @@ void ClaimLoop(const WorkerOptions& options, int index, store::Connection& db,
   std::map<std::int64_t, StudyEntry> studies;
   double backoff_s = 0.002;
   long long claimed = 0;
+  int batch_size = 1;
 
-  // Whether the loop goes on to claim another evaluation (asked when one was written back).
-  const auto want_next = [&] {
-    return g_stop_level.load() == 0 && !(options.max_claims > 0 && claimed >= options.max_claims);
+  // How many evaluations the loop claims next: none once it stops or max_claims is reached.
+  const auto next_count = [&]() -> int {
+    if (g_stop_level.load() != 0) return 0;
+    if (options.max_claims <= 0) return batch_size;
+    return static_cast<int>(
+        std::clamp<long long>(options.max_claims - claimed, 0, static_cast<long long>(batch_size)));
   };
-  // The last write-back's claim attempt (when want_next() held) and its answer: a claim is run
-  // even if a stop signal came since, as a claim that ClaimNext took while the signal arrived is.
+  // The last step's claim attempt and its answer: the first claim of a batch is run even if a stop
+  // signal came since, as a claim that ClaimBatch took while the signal arrived is.
   bool next_tried = false;
-  std::optional<store::Claim> next;
+  std::vector<store::Claim> batch;
   while (next_tried || g_stop_level.load() == 0) {
-    std::optional<store::Claim> claim;
-    if (next_tried) {
-      claim = std::move(next);
-      next.reset();
-      next_tried = false;
-    } else {
-      if (options.max_claims > 0 && claimed >= options.max_claims) break;
-      claim = store::ClaimNext(db, request);
+    if (!next_tried) {
+      const int count = next_count();
+      if (count <= 0) break;
+      batch = store::ClaimBatch(db, request, count);
     }
-    if (!claim) {
+    next_tried = false;
+    if (batch.empty()) {
       if (options.until_idle && !store::AnyOpenEvaluation(db, request.study_id) &&
           !(options.follow_driver && DriverAlive(db, request.study_id))) {
         break;
@@ -246,62 +251,93 @@ void ClaimLoop(const WorkerOptions& options, int index, store::Connection& db,
       backoff_s = std::min(backoff_s * 2.0, options.poll_s);
       continue;
     }
-    held = claim;
+    held = batch;
     backoff_s = 0.002;
-    ++claimed;
-    if (claim->cached_result_id) {
-      store::WriteBackCached(db, *claim);
-      held.reset();
-      ++counts.cached;
-      continue;
-    }
-    StudyEntry& study = EvaluatorFor(studies, db, claim->study_id);
-    if (!study.error.empty()) {
-      store::RecordAttemptError(db, *claim, study.error);
-      held.reset();
-      ++counts.errors;
-      continue;
-    }
-    Condition condition;
-    for (const auto& c : study.record.conditions) {
-      if (c.id == claim->condition_id) condition = c.condition;
-    }
-    Fidelity fidelity;
-    fidelity.level = study.record.fidelity;
+    claimed += static_cast<long long>(batch.size());
+    std::vector<store::FinishedClaim> finished;
+    double evaluated_s = 0.0;
+    int evaluated = 0;
+    bool stop_now = false;  // a second stop signal: the loop ends after this step
+    for (std::size_t i = 0; i < batch.size(); ++i) {
+      store::FinishedClaim f;
+      f.claim = batch[i];
+      const store::Claim& claim = f.claim;
+      // A stop signal: the claims not yet started go back to the queue, uncounted.
+      if (stop_now || (i > 0 && g_stop_level.load() > 0)) {
+        f.kind = store::FinishedClaim::Kind::kRelease;
+        f.reason = "worker stopping: not started";
+        finished.push_back(std::move(f));
+        ++counts.released;
+        continue;
+      }
+      if (claim.cached_result_id) {
+        f.kind = store::FinishedClaim::Kind::kCached;
+        finished.push_back(std::move(f));
+        ++counts.cached;
+        continue;
+      }
+      StudyEntry& study = EvaluatorFor(studies, db, claim.study_id);
+      if (!study.error.empty()) {
+        f.kind = store::FinishedClaim::Kind::kError;
+        f.reason = study.error;
+        finished.push_back(std::move(f));
+        ++counts.errors;
+        continue;
+      }
+      Condition condition;
+      for (const auto& c : study.record.conditions) {
+        if (c.id == claim.condition_id) condition = c.condition;
+      }
+      Fidelity fidelity;
+      fidelity.level = study.record.fidelity;
 
-    g_cancel.store(g_stop_level.load() >= 2);  // a cancellation of the previous one is over
-    heartbeat.Start(*claim);
-    const auto start = std::chrono::steady_clock::now();
-    EvaluationResult result;
-    try {
-      result = study.resolved->evaluator->Evaluate(claim->x, condition, fidelity);
-    } catch (const std::exception& e) {
+      g_cancel.store(g_stop_level.load() >= 2);  // a cancellation of the previous one is over
+      heartbeat.Start(claim);
+      const auto start = std::chrono::steady_clock::now();
+      EvaluationResult result;
+      try {
+        result = study.resolved->evaluator->Evaluate(claim.x, condition, fidelity);
+      } catch (const std::exception& e) {
+        heartbeat.Stop();
+        f.kind = store::FinishedClaim::Kind::kError;
+        f.reason = fmt::format("evaluator error: {}", e.what());
+        finished.push_back(std::move(f));
+        ++counts.errors;
+        continue;
+      }
+      result.wall_time_s = Seconds(start);
       heartbeat.Stop();
-      store::RecordAttemptError(db, *claim, fmt::format("evaluator error: {}", e.what()));
-      held.reset();
-      ++counts.errors;
-      continue;
+      evaluated_s += result.wall_time_s;
+      ++evaluated;
+      if (g_stop_level.load() >= 2) {
+        f.kind = store::FinishedClaim::Kind::kRelease;
+        f.reason = "worker stopped by a second signal";
+        finished.push_back(std::move(f));
+        ++counts.released;
+        stop_now = true;
+        continue;
+      }
+      f.kind = store::FinishedClaim::Kind::kResult;
+      f.provenance.evaluator_identity = study.record.evaluator_identity;
+      f.provenance.fidelity = study.record.fidelity;
+      f.provenance.wall_time_s = result.wall_time_s;
+      f.result = std::move(result);
+      finished.push_back(std::move(f));
     }
-    result.wall_time_s = Seconds(start);
-    heartbeat.Stop();
-    if (g_stop_level.load() >= 2) {
-      store::Release(db, *claim, "worker stopped by a second signal");
-      held.reset();
-      ++counts.released;
-      break;
+    batch_size = NextClaimBatchSize(batch_size, evaluated > 0 ? evaluated_s / evaluated : -1.0,
+                                    options.lease_s);
+    // The batch's write-backs and the next claims: one transaction, one commit.
+    const int count = stop_now ? 0 : next_count();
+    store::BatchStep step = store::WriteBackBatchAndClaim(db, finished, request, count, held);
+    for (std::size_t i = 0; i < finished.size(); ++i) {
+      if (finished[i].kind == store::FinishedClaim::Kind::kResult &&
+          step.statuses[i] == store::WriteBackStatus::kApplied) {
+        ++(finished[i].result.ok() ? counts.done : counts.failed);
+      }
     }
-    store::Provenance provenance;
-    provenance.evaluator_identity = study.record.evaluator_identity;
-    provenance.fidelity = study.record.fidelity;
-    provenance.wall_time_s = result.wall_time_s;
-    // The write-back and the next claim: on PostgreSQL one statement and one commit.
-    store::WriteBackAndClaim step =
-        store::WriteBackAndClaimNext(db, *claim, result, provenance, request, want_next, held);
-    next_tried = step.claim_tried;
-    next = std::move(step.next);
-    if (step.status == store::WriteBackStatus::kApplied) {
-      ++(result.ok() ? counts.done : counts.failed);
-    }
+    if (stop_now) break;
+    next_tried = count > 0;
+    batch = std::move(step.next);
   }
 }
 
@@ -338,21 +374,25 @@ WorkerCounts RunClaimer(const WorkerOptions& options, int index) {
   CheckWorkerOptions(options, 0);
   WorkerCounts counts;
   store::Connection db = OpenStore(options.db_path, StoreAccess::kWrite);
-  std::optional<store::Claim> held;
+  std::vector<store::Claim> held;
   try {
     ClaimLoop(options, index, db, held, counts);
   } catch (const store::StorageFullError& e) {
     // A full disk or the file size limit: the failed transaction was rolled back, so the
-    // evaluation is as it was before that statement. Give a held claim back (a small write that
-    // may still fit); if that fails too, its lease expires and any worker or command requeues it.
+    // evaluations are as they were before that statement. Give held claims back (small writes
+    // that may still fit); if that fails too, their leases expire and any worker or command
+    // requeues them.
     std::string fate = "no evaluation was left claimed";
-    if (held) {
-      fate = store::ReleaseAfterStorageFull(db, *held,
-                                            "worker stopped: the database could not be written")
-                 ? fmt::format("evaluation {} went back to the queue", held->evaluation_id)
-                 : fmt::format("evaluation {} goes back to the queue when its lease expires",
-                               held->evaluation_id);
+    std::vector<std::string> fates;
+    for (const store::Claim& claim : held) {
+      fates.push_back(
+          store::ReleaseAfterStorageFull(db, claim,
+                                         "worker stopped: the database could not be written")
+              ? fmt::format("evaluation {} went back to the queue", claim.evaluation_id)
+              : fmt::format("evaluation {} goes back to the queue when its lease expires",
+                            claim.evaluation_id));
     }
+    if (!fates.empty()) fate = fmt::format("{}", fmt::join(fates, "; "));
     throw store::StorageFullError(fmt::format("{}; {}", e.what(), fate), e.kind(),
                                   e.backend_code());
   }

@@ -28,15 +28,13 @@ std::vector<double> ParseDoubleArray(const std::string& text) {
   return values;
 }
 
-// The claim's WITH clauses, the steps of ExpireLeasesInTransaction and ClaimNext (store/queue.cc)
+// The claim's WITH clauses, the steps of ExpireLeasesInTransaction and ClaimBatch (store/queue.cc)
 // in their order: `expired` returns stale leases to the queue (or fails them at the cap),
-// `expired_attempt` closes their attempts, `taken` claims the best queued row (FOR UPDATE SKIP
-// LOCKED), `attempt` records the new attempt. Parameters ?base.. ?base+4: worker, host, claim
-// token, lease, study filter. `exclude` (a parameter such as "?11", or empty) names an evaluation
-// the claim leaves alone: the one the same statement writes back, so that no row is modified
-// twice in one statement (as if the write-back had committed first).
-std::string ClaimClauses(int base, const std::string& exclude) {
-  const std::string except = exclude.empty() ? "" : " AND evaluation_id <> " + exclude;
+// `expired_attempt` closes their attempts, `picked` locks the best `count` queued rows (FOR UPDATE
+// SKIP LOCKED; MATERIALIZED so that the LIMIT is applied once), `taken` claims them, `attempt`
+// records the new attempts. Parameters ?1..?6: worker, host, claim token, lease, study filter,
+// count.
+std::string ClaimClauses() {
   return fmt::format(
       "expired AS ("
       "UPDATE evaluation SET "
@@ -45,25 +43,27 @@ std::string ClaimClauses(int base, const std::string& exclude) {
       "' stopped renewing it (attempt ' || attempts || ' of ' || max_attempts || ')', "
       "finished_at = CASE WHEN attempts >= max_attempts THEN {0} END, "
       "claim_token = NULL, lease_expires_at = NULL "
-      "WHERE status = 1 AND lease_expires_at < {0}{6} RETURNING evaluation_id, attempts), "
+      "WHERE status = 1 AND lease_expires_at < {0} RETURNING evaluation_id, attempts), "
       "expired_attempt AS ("
       "UPDATE evaluation_attempt a SET ended_at = {0}, outcome = 'lease-expired', reason = "
       "'lease expired' FROM expired e WHERE a.evaluation_id = e.evaluation_id AND a.attempt = "
       "e.attempts AND a.outcome IS NULL RETURNING 1), "
+      "picked AS MATERIALIZED (SELECT evaluation_id FROM evaluation WHERE status = 0 AND "
+      "(CAST(?5 AS BIGINT) IS NULL OR study_id = ?5) ORDER BY priority DESC, evaluation_id LIMIT "
+      "CAST(?6 AS BIGINT) FOR UPDATE SKIP LOCKED), "
       "taken AS ("
-      "UPDATE evaluation SET status = 1, worker = ?{1}, host = ?{2}, claim_token = ?{3}, "
-      "lease_expires_at = {0} + ?{4}, attempts = attempts + 1, started_at = {0} "
-      "WHERE evaluation_id = (SELECT evaluation_id FROM evaluation WHERE status = 0 AND "
-      "(CAST(?{5} AS BIGINT) IS NULL OR study_id = ?{5}){6} ORDER BY priority DESC, "
-      "evaluation_id LIMIT 1 FOR UPDATE SKIP LOCKED) "
-      "AND status = 0 RETURNING evaluation_id, study_id, point_id, condition_id, attempts), "
+      "UPDATE evaluation SET status = 1, worker = ?1, host = ?2, claim_token = ?3, "
+      "lease_expires_at = {0} + ?4, attempts = attempts + 1, started_at = {0} "
+      "WHERE evaluation_id IN (SELECT evaluation_id FROM picked) AND status = 0 "
+      "RETURNING evaluation_id, study_id, point_id, condition_id, attempts, priority), "
       "attempt AS ("
       "INSERT INTO evaluation_attempt (evaluation_id, attempt, worker, host, started_at) "
-      "SELECT evaluation_id, attempts, ?{1}, ?{2}, {0} FROM taken RETURNING 1)",
-      kNowSql, base, base + 1, base + 2, base + 3, base + 4, except);
+      "SELECT evaluation_id, attempts, ?1, ?2, {0} FROM taken RETURNING 1)",
+      kNowSql);
 }
 
-// The claim's columns (all NULL but the last when nothing was claimed) and its FROM clause.
+// The claim's columns (all NULL but the last two when nothing was claimed) and its FROM clause:
+// one row per claimed evaluation, in claim order, or one row of NULLs.
 constexpr const char* kClaimColumns =
     "t.evaluation_id, t.study_id, t.point_id, t.condition_id, t.attempts, "
     "(SELECT array_agg(v.value ORDER BY v.position) FROM point_value v WHERE v.point_id = "
@@ -71,41 +71,36 @@ constexpr const char* kClaimColumns =
     "(SELECT r.result_id FROM result r WHERE r.point_id = t.point_id AND r.status = 'ok'), "
     "(SELECT count(*) FROM expired_attempt) + (SELECT count(*) FROM attempt), x.expired";
 constexpr const char* kClaimFrom =
-    " FROM (SELECT count(*) AS expired FROM expired) x LEFT JOIN taken t ON true";
+    " FROM (SELECT count(*) AS expired FROM expired) x LEFT JOIN taken t ON true ORDER BY "
+    "t.priority DESC, t.evaluation_id";
 
-void BindClaim(Statement& s, int base, const ClaimRequest& request, std::int64_t claim_token) {
-  s.Bind(base, request.worker).Bind(base + 1, request.host).Bind(base + 2, claim_token);
-  s.Bind(base + 3, request.lease_s).Bind(base + 4, request.study_id);
-}
-
-// The claim in the row `s` stands on, from column `first` (kClaimColumns); *expired: whether
-// the statement returned stale leases to the queue.
-std::optional<Claim> ReadClaim(Statement& s, int first, const ClaimRequest& request,
-                               std::int64_t claim_token, bool* expired) {
-  *expired = s.Int(first + 8) > 0;
-  if (s.IsNull(first)) return std::nullopt;
-  Claim c;
-  c.evaluation_id = s.Int(first);
-  c.study_id = s.Int(first + 1);
-  c.point_id = s.Int(first + 2);
-  c.condition_id = s.Int(first + 3);
-  c.attempt = static_cast<int>(s.Int(first + 4));
-  c.claim_token = claim_token;
-  c.worker = request.worker;
-  c.host = request.host;
-  c.x = DesignVector(ParseDoubleArray(s.Text(first + 5)));
-  c.cached_result_id = s.OptionalInt(first + 6);
-  return c;
-}
-
-// One run of the claim statement.
-std::optional<Claim> ClaimOnce(Connection& connection, const ClaimRequest& request,
-                               std::int64_t claim_token, bool* expired) {
-  Statement claim = connection.Cached(
-      fmt::format("WITH {} SELECT {}{}", ClaimClauses(1, ""), kClaimColumns, kClaimFrom));
-  BindClaim(claim, 1, request, claim_token);
-  if (!claim.Step()) return std::nullopt;  // never: the statement returns one row
-  return ReadClaim(claim, 0, request, claim_token, expired);
+// The claims of one run of the claim statement; *expired: whether it returned stale leases to
+// the queue.
+std::vector<Claim> ClaimOnce(Connection& connection, const ClaimRequest& request, int count,
+                             std::int64_t claim_token, bool* expired) {
+  Statement s = connection.Cached(
+      fmt::format("WITH {} SELECT {}{}", ClaimClauses(), kClaimColumns, kClaimFrom));
+  s.Bind(1, request.worker).Bind(2, request.host).Bind(3, claim_token);
+  s.Bind(4, request.lease_s).Bind(5, request.study_id).Bind(6, count);
+  std::vector<Claim> claims;
+  *expired = false;
+  while (s.Step()) {
+    *expired = *expired || s.Int(8) > 0;
+    if (s.IsNull(0)) continue;
+    Claim c;
+    c.evaluation_id = s.Int(0);
+    c.study_id = s.Int(1);
+    c.point_id = s.Int(2);
+    c.condition_id = s.Int(3);
+    c.attempt = static_cast<int>(s.Int(4));
+    c.claim_token = claim_token;
+    c.worker = request.worker;
+    c.host = request.host;
+    c.x = DesignVector(ParseDoubleArray(s.Text(5)));
+    c.cached_result_id = s.OptionalInt(6);
+    claims.push_back(std::move(c));
+  }
+  return claims;
 }
 
 // The write-back's WITH clauses, the steps of WriteBack (store/queue.cc): `wb_ev` locks the
@@ -178,14 +173,15 @@ void BindWriteBack(Statement& s, const Claim& claim, const EvaluationResult& res
 
 }  // namespace
 
-std::optional<Claim> PostgresClaimNext(Connection& connection, const ClaimRequest& request,
-                                       std::int64_t claim_token) {
+std::vector<Claim> PostgresClaimBatch(Connection& connection, const ClaimRequest& request,
+                                      int count, std::int64_t claim_token) {
   bool expired = false;
-  std::optional<Claim> claim = ClaimOnce(connection, request, claim_token, &expired);
+  std::vector<Claim> claims = ClaimOnce(connection, request, count, claim_token, &expired);
   // What the statement returned to the queue is claimable by the next one (its snapshot predates
   // the expiry; SQLite's claim takes it in the same transaction).
-  if (!claim && expired) claim = ClaimOnce(connection, request, claim_token, &expired);
-  return claim;
+  if (claims.empty() && expired)
+    claims = ClaimOnce(connection, request, count, claim_token, &expired);
+  return claims;
 }
 
 bool PostgresWriteBackInOneStatement(Connection& connection, const Claim& claim,
@@ -198,28 +194,6 @@ bool PostgresWriteBackInOneStatement(Connection& connection, const Claim& claim,
       connection.Cached(fmt::format("WITH {} SELECT (SELECT count(*) FROM wb_ins)", *clauses));
   BindWriteBack(write, claim, result, provenance);
   return write.Step() && write.Int(0) == 1;
-}
-
-std::optional<PostgresWriteBackAndClaim> PostgresWriteBackAndClaimNext(
-    Connection& connection, const Claim& claim, const EvaluationResult& result,
-    const Provenance& provenance, const std::set<std::string>& columns, const ClaimRequest& request,
-    std::int64_t claim_token) {
-  int base = 0;
-  const std::optional<std::string> clauses = WriteBackClauses(result, columns, &base);
-  if (!clauses) return std::nullopt;
-  Statement both = connection.Cached(
-      fmt::format("WITH {}, {} SELECT (SELECT count(*) FROM wb_ins), {}{}", *clauses,
-                  ClaimClauses(base, "?11"), kClaimColumns, kClaimFrom));
-  BindWriteBack(both, claim, result, provenance);
-  BindClaim(both, base, request, claim_token);
-  PostgresWriteBackAndClaim out;
-  if (!both.Step()) return std::nullopt;  // never: the statement returns one row
-  out.written = both.Int(0) == 1;
-  bool expired = false;
-  out.next = ReadClaim(both, 1, request, claim_token, &expired);
-  both.Reset();
-  if (!out.next && expired) out.next = PostgresClaimNext(connection, request, claim_token);
-  return out;
 }
 
 }  // namespace rotorstudy::store

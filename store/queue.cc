@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <set>
@@ -165,6 +166,133 @@ void FinishEvaluation(Connection& connection, const Claim& claim, EvalStatus sta
   finish.Run();
 }
 
+// ClaimBatch's claims inside the caller's write transaction, in claim order. On SQLite the points
+// and the identity-cache look-ups are left to LoadClaimedPoints after the commit (immutable data,
+// read outside the write lock); PostgreSQL's one statement returns them.
+std::vector<Claim> ClaimBatchInTransaction(Connection& connection, const ClaimRequest& request,
+                                           int count, std::int64_t token) {
+  if (connection.backend() == Backend::kPostgres) {
+    return PostgresClaimBatch(connection, request, count, token);
+  }
+  ExpireLeasesInTransaction(connection);
+  Statement take = connection.Cached(fmt::format(
+      "UPDATE evaluation SET status = 1, worker = ?1, host = ?2, claim_token = ?3, "
+      "lease_expires_at = {0} + ?4, attempts = attempts + 1, started_at = {0} "
+      "WHERE evaluation_id IN (SELECT evaluation_id FROM evaluation WHERE status = 0 AND "
+      "(CAST(?5 AS BIGINT) IS NULL OR study_id = ?5) ORDER BY priority DESC, evaluation_id LIMIT "
+      "?6) AND status = 0 RETURNING evaluation_id, study_id, point_id, condition_id, attempts, "
+      "priority",
+      kNowSql));
+  take.Bind(1, request.worker).Bind(2, request.host).Bind(3, token).Bind(4, request.lease_s);
+  take.Bind(5, request.study_id).Bind(6, count);
+  std::vector<std::pair<std::int64_t, Claim>> taken;  // with the priority
+  while (take.Step()) {
+    Claim c;
+    c.evaluation_id = take.Int(0);
+    c.study_id = take.Int(1);
+    c.point_id = take.Int(2);
+    c.condition_id = take.Int(3);
+    c.attempt = static_cast<int>(take.Int(4));
+    c.claim_token = token;
+    c.worker = request.worker;
+    c.host = request.host;
+    taken.emplace_back(take.Int(5), std::move(c));
+  }
+  // RETURNING's order is unspecified: the claim order, as the inner SELECT's.
+  std::sort(taken.begin(), taken.end(), [](const auto& a, const auto& b) {
+    return a.first != b.first ? a.first > b.first : a.second.evaluation_id < b.second.evaluation_id;
+  });
+  Statement attempt = connection.Cached(fmt::format(
+      "INSERT INTO evaluation_attempt (evaluation_id, attempt, worker, host, started_at) "
+      "VALUES (?, ?, ?, ?, {})",
+      kNowSql));
+  std::vector<Claim> claims;
+  for (auto& [priority, c] : taken) {
+    attempt.Reset();
+    attempt.Bind(1, c.evaluation_id).Bind(2, c.attempt).Bind(3, c.worker).Bind(4, c.host);
+    attempt.Run();
+    claims.push_back(std::move(c));
+  }
+  return claims;
+}
+
+// The points and identity-cache hits of claims that ClaimBatchInTransaction made on SQLite.
+void LoadClaimedPoints(Connection& connection, std::vector<Claim>& claims) {
+  if (connection.backend() == Backend::kPostgres) return;
+  for (Claim& claim : claims) {
+    claim.x = LoadPoint(connection, claim.point_id);
+    claim.cached_result_id = OkResultOf(connection, claim.point_id);
+  }
+}
+
+// WriteBack's steps inside the caller's write transaction (row locks; on SQLite the write lock):
+// the evaluation's row is locked by CurrentStatus, and the ok result's unique index settles a race
+// between two runs of the same point.
+WriteBackStatus WriteBackInTransaction(Connection& connection, const Claim& claim,
+                                       const EvaluationResult& result,
+                                       const Provenance& provenance) {
+  if (!IsOpen(CurrentStatus(connection, claim.evaluation_id))) {
+    CloseAttempt(connection, claim, "superseded", "evaluation was already finished");
+    return WriteBackStatus::kAlreadyFinished;
+  }
+  if (result.ok()) {
+    std::optional<std::int64_t> inserted;
+    std::optional<std::int64_t> existing = OkResultOf(connection, claim.point_id);
+    if (!existing) {
+      inserted = InsertResult(connection, claim, result, provenance);
+      if (!inserted) existing = OkResultOf(connection, claim.point_id);
+      if (!inserted && !existing) {
+        throw StoreError(fmt::format("evaluation {}: the ok result of point {} vanished",
+                                     claim.evaluation_id, claim.point_id));
+      }
+    }
+    // A concurrent run of the same identity finished first: link its result.
+    const bool cached = existing.has_value();
+    const std::int64_t result_id = cached ? *existing : *inserted;
+    FinishEvaluation(connection, claim, EvalStatus::kDone, result_id, cached, "");
+    CloseAttempt(connection, claim, "done", "");
+  } else {
+    const std::int64_t result_id = *InsertResult(connection, claim, result, provenance);
+    FinishEvaluation(connection, claim, EvalStatus::kFailed, result_id, false, result.reason);
+    CloseAttempt(connection, claim, "failed", result.reason);
+  }
+  return WriteBackStatus::kApplied;
+}
+
+WriteBackStatus WriteBackCachedInTransaction(Connection& connection, const Claim& claim) {
+  if (!IsOpen(CurrentStatus(connection, claim.evaluation_id))) {
+    CloseAttempt(connection, claim, "superseded", "evaluation was already finished");
+    return WriteBackStatus::kAlreadyFinished;
+  }
+  FinishEvaluation(connection, claim, EvalStatus::kDone, *claim.cached_result_id, true, "");
+  CloseAttempt(connection, claim, "done", "reused cached result");
+  return WriteBackStatus::kApplied;
+}
+
+void ReleaseInTransaction(Connection& connection, const Claim& claim, const std::string& reason) {
+  Statement release = connection.Cached(
+      // The attempt is not counted against the cap: the cap moves up by one instead, so
+      // attempt numbers stay unique in evaluation_attempt.
+      "UPDATE evaluation SET status = 0, max_attempts = max_attempts + 1, worker = NULL, host = "
+      "NULL, claim_token = NULL, lease_expires_at = NULL, started_at = NULL WHERE "
+      "evaluation_id = ? AND status = 1 AND claim_token = ?");
+  release.Bind(1, claim.evaluation_id).Bind(2, claim.claim_token);
+  release.Run();
+  CloseAttempt(connection, claim, "released", reason);
+}
+
+void RecordAttemptErrorInTransaction(Connection& connection, const Claim& claim,
+                                     const std::string& reason) {
+  Statement fail = connection.Cached(fmt::format(
+      "UPDATE evaluation SET status = CASE WHEN attempts >= max_attempts THEN 3 ELSE 0 END, "
+      "error = ?, finished_at = CASE WHEN attempts >= max_attempts THEN {} END, claim_token = "
+      "NULL, lease_expires_at = NULL WHERE evaluation_id = ? AND status = 1 AND claim_token = ?",
+      kNowSql));
+  fail.Bind(1, reason).Bind(2, claim.evaluation_id).Bind(3, claim.claim_token);
+  fail.Run();
+  CloseAttempt(connection, claim, "error", reason);
+}
+
 }  // namespace
 
 int ExpireLeases(Connection& connection) {
@@ -186,76 +314,46 @@ int ExpireLeases(Connection& connection) {
 }
 
 std::optional<Claim> ClaimNext(Connection& connection, const ClaimRequest& request) {
+  std::vector<Claim> claims = ClaimBatch(connection, request, 1);
+  if (claims.empty()) return std::nullopt;
+  return std::move(claims.front());
+}
+
+std::vector<Claim> ClaimBatch(Connection& connection, const ClaimRequest& request, int count) {
+  if (count < 1) throw InputError(fmt::format("ClaimBatch: count {} is not >= 1", count));
+  std::vector<Claim> claims;
   if (connection.backend() == Backend::kPostgres) {
-    // One statement (store/postgres_queue.h); an idle claim takes no lock and commits nothing.
-    std::optional<Claim> claim;
+    // One statement in autocommit (store/postgres_queue.h); an idle claim takes no lock and
+    // commits nothing.
     WithRetry([&] {
       FaultScope scope("claim");
-      claim = PostgresClaimNext(connection, request, NewClaimToken());
+      claims = PostgresClaimBatch(connection, request, count, NewClaimToken());
     });
-    return claim;
+    return claims;
   }
-  if (!AnythingToClaim(connection, request)) return std::nullopt;
-  std::optional<Claim> claim;
+  if (!AnythingToClaim(connection, request)) return claims;
   WithRetry([&] {
-    claim.reset();
     FaultScope scope("claim");
-    // On PostgreSQL claimers do not serialize: each skips the rows another has locked, and
-    // the outer status test re-checks the row it got (READ COMMITTED re-reads it after a wait).
     Transaction tx(connection, TransactionMode::kRowLocks);
-    ExpireLeasesInTransaction(connection);
-    const std::int64_t token = NewClaimToken();
-    Statement take = connection.Cached(fmt::format(
-        "UPDATE evaluation SET status = 1, worker = ?1, host = ?2, claim_token = ?3, "
-        "lease_expires_at = {0} + ?4, attempts = attempts + 1, started_at = {0} "
-        "WHERE evaluation_id = (SELECT evaluation_id FROM evaluation WHERE status = 0 AND "
-        "(CAST(?5 AS BIGINT) IS NULL OR study_id = ?5) ORDER BY priority DESC, evaluation_id LIMIT "
-        "1{1}) "
-        "AND status = 0 RETURNING evaluation_id, study_id, point_id, condition_id, attempts",
-        kNowSql, ClaimLockClause(connection)));
-    take.Bind(1, request.worker).Bind(2, request.host).Bind(3, token).Bind(4, request.lease_s);
-    take.Bind(5, request.study_id);
-    if (!take.Step()) {
-      tx.Commit();
-      return;
-    }
-    Claim c;
-    c.evaluation_id = take.Int(0);
-    c.study_id = take.Int(1);
-    c.point_id = take.Int(2);
-    c.condition_id = take.Int(3);
-    c.attempt = static_cast<int>(take.Int(4));
-    c.claim_token = token;
-    c.worker = request.worker;
-    c.host = request.host;
-    take.Run();
-    Statement attempt = connection.Cached(fmt::format(
-        "INSERT INTO evaluation_attempt (evaluation_id, attempt, worker, host, started_at) "
-        "VALUES (?, ?, ?, ?, {})",
-        kNowSql));
-    attempt.Bind(1, c.evaluation_id).Bind(2, c.attempt).Bind(3, c.worker).Bind(4, c.host);
-    attempt.Run();
+    claims = ClaimBatchInTransaction(connection, request, count, NewClaimToken());
     tx.Commit();
-    claim = std::move(c);
   });
-  if (claim) {
-    // Immutable data, read outside the write lock.
-    claim->x = LoadPoint(connection, claim->point_id);
-    claim->cached_result_id = OkResultOf(connection, claim->point_id);
-  }
-  return claim;
+  LoadClaimedPoints(connection, claims);
+  return claims;
 }
 
 LeaseRenewal RenewClaim(Connection& connection, const Claim& claim, double lease_s) {
   LeaseRenewal outcome = LeaseRenewal::kLost;
   WithRetry([&] {
+    // Every running claim of the batch (one claim token), this one among them while it is ours.
     Statement renew = connection.Cached(fmt::format(
-        "UPDATE evaluation SET lease_expires_at = {} + ? WHERE evaluation_id = ? AND status = 1 "
-        "AND claim_token = ?",
+        "UPDATE evaluation SET lease_expires_at = {} + ? WHERE claim_token = ? AND status = 1 "
+        "RETURNING evaluation_id",
         kNowSql));
-    renew.Bind(1, lease_s).Bind(2, claim.evaluation_id).Bind(3, claim.claim_token);
-    renew.Run();
-    if (connection.Changes() == 1) {
+    renew.Bind(1, lease_s).Bind(2, claim.claim_token);
+    bool renewed = false;
+    while (renew.Step()) renewed = renewed || renew.Int(0) == claim.evaluation_id;
+    if (renewed) {
       outcome = LeaseRenewal::kRenewed;
       return;
     }
@@ -283,42 +381,58 @@ WriteBackStatus WriteBack(Connection& connection, const Claim& claim,
       status = WriteBackStatus::kApplied;
       return;
     }
-    // Row locks (on SQLite the write lock): the evaluation's row is locked by CurrentStatus, and
-    // the ok result's unique index settles a race between two runs of the same point.
     Transaction tx(connection, TransactionMode::kRowLocks);
-    if (!IsOpen(CurrentStatus(connection, claim.evaluation_id))) {
-      CloseAttempt(connection, claim, "superseded", "evaluation was already finished");
-      tx.Commit();
-      status = WriteBackStatus::kAlreadyFinished;
-      return;
-    }
-    std::int64_t result_id = 0;
-    bool cached = false;
-    if (result.ok()) {
-      std::optional<std::int64_t> inserted;
-      std::optional<std::int64_t> existing = OkResultOf(connection, claim.point_id);
-      if (!existing) {
-        inserted = InsertResult(connection, claim, result, provenance);
-        if (!inserted) existing = OkResultOf(connection, claim.point_id);
-        if (!inserted && !existing) {
-          throw StoreError(fmt::format("evaluation {}: the ok result of point {} vanished",
-                                       claim.evaluation_id, claim.point_id));
-        }
-      }
-      // A concurrent run of the same identity finished first: link its result.
-      cached = existing.has_value();
-      result_id = cached ? *existing : *inserted;
-      FinishEvaluation(connection, claim, EvalStatus::kDone, result_id, cached, "");
-      CloseAttempt(connection, claim, "done", "");
-    } else {
-      result_id = *InsertResult(connection, claim, result, provenance);  // never conflicts
-      FinishEvaluation(connection, claim, EvalStatus::kFailed, result_id, false, result.reason);
-      CloseAttempt(connection, claim, "failed", result.reason);
-    }
+    status = WriteBackInTransaction(connection, claim, result, provenance);
     tx.Commit();
-    status = WriteBackStatus::kApplied;
   });
   return status;
+}
+
+BatchStep WriteBackBatchAndClaim(Connection& connection, const std::vector<FinishedClaim>& finished,
+                                 const ClaimRequest& request, int next_count,
+                                 std::vector<Claim>& held) {
+  BatchStep out;
+  if (finished.empty() && next_count <= 0) return out;
+  const bool postgres = connection.backend() == Backend::kPostgres;
+  WithRetry([&] {
+    out = BatchStep();
+    FaultScope scope("write-back");
+    // Row locks (on SQLite the write lock): each write-back locks its evaluation's row.
+    Transaction tx(connection, TransactionMode::kRowLocks);
+    std::optional<std::set<std::string>> columns;
+    for (const FinishedClaim& f : finished) {
+      WriteBackStatus status = WriteBackStatus::kApplied;
+      switch (f.kind) {
+        case FinishedClaim::Kind::kResult:
+          if (postgres && !columns) columns = ResultOutputColumns(connection);
+          // PostgreSQL's common case is one statement; when it changed nothing, the general steps.
+          if (!(postgres && PostgresWriteBackInOneStatement(connection, f.claim, f.result,
+                                                            f.provenance, *columns))) {
+            status = WriteBackInTransaction(connection, f.claim, f.result, f.provenance);
+          }
+          break;
+        case FinishedClaim::Kind::kCached:
+          status = WriteBackCachedInTransaction(connection, f.claim);
+          break;
+        case FinishedClaim::Kind::kRelease:
+          ReleaseInTransaction(connection, f.claim, f.reason);
+          break;
+        case FinishedClaim::Kind::kError:
+          RecordAttemptErrorInTransaction(connection, f.claim, f.reason);
+          break;
+      }
+      out.statuses.push_back(status);
+    }
+    if (next_count > 0) {
+      FaultScope claim_scope("claim");
+      out.next = ClaimBatchInTransaction(connection, request, next_count, NewClaimToken());
+    }
+    tx.Commit();
+  });
+  held = out.next;  // committed: the finished claims are settled, the next ones ours
+  LoadClaimedPoints(connection, out.next);
+  held = out.next;
+  return out;
 }
 
 WriteBackAndClaim WriteBackAndClaimNext(Connection& connection, const Claim& claim,
@@ -327,39 +441,17 @@ WriteBackAndClaim WriteBackAndClaimNext(Connection& connection, const Claim& cla
                                         const std::function<bool()>& want_next,
                                         std::optional<Claim>& held) {
   WriteBackAndClaim out;
-  if (connection.backend() == Backend::kPostgres && want_next()) {
-    out.claim_tried = true;
-    std::optional<PostgresWriteBackAndClaim> both;
-    WithRetry([&] {
-      FaultScope scope("write-back");
-      both =
-          PostgresWriteBackAndClaimNext(connection, claim, result, provenance,
-                                        ResultOutputColumns(connection), request, NewClaimToken());
-    });
-    if (!both) {  // outputs beyond the typed columns: the two calls
-      out.status = WriteBack(connection, claim, result, provenance);
-      held.reset();
-      out.next = ClaimNext(connection, request);
-      held = out.next;
-      return out;
-    }
-    out.next = std::move(both->next);
-    if (both->written) {
-      held = out.next;
-      return out;
-    }
-    // The statement claimed (or not) but wrote nothing back: the general write-back settles it.
-    held = out.next;
-    out.status = WriteBack(connection, claim, result, provenance);
-    return out;
-  }
-  out.status = WriteBack(connection, claim, result, provenance);
-  held.reset();
-  if (connection.backend() == Backend::kSqlite && want_next()) {
-    out.claim_tried = true;
-    out.next = ClaimNext(connection, request);
-    held = out.next;
-  }
+  out.claim_tried = want_next();
+  FinishedClaim f;
+  f.claim = claim;
+  f.result = result;
+  f.provenance = provenance;
+  std::vector<Claim> held_batch{claim};
+  const BatchStep step =
+      WriteBackBatchAndClaim(connection, {f}, request, out.claim_tried ? 1 : 0, held_batch);
+  out.status = step.statuses.front();
+  if (!step.next.empty()) out.next = step.next.front();
+  held = out.next;
   return out;
 }
 
@@ -367,18 +459,9 @@ WriteBackStatus WriteBackCached(Connection& connection, const Claim& claim) {
   WriteBackStatus status = WriteBackStatus::kApplied;
   WithRetry([&] {
     FaultScope scope("write-back");
-    // Row locks (on SQLite the write lock): the evaluation's row is locked by CurrentStatus.
     Transaction tx(connection, TransactionMode::kRowLocks);
-    if (!IsOpen(CurrentStatus(connection, claim.evaluation_id))) {
-      CloseAttempt(connection, claim, "superseded", "evaluation was already finished");
-      tx.Commit();
-      status = WriteBackStatus::kAlreadyFinished;
-      return;
-    }
-    FinishEvaluation(connection, claim, EvalStatus::kDone, *claim.cached_result_id, true, "");
-    CloseAttempt(connection, claim, "done", "reused cached result");
+    status = WriteBackCachedInTransaction(connection, claim);
     tx.Commit();
-    status = WriteBackStatus::kApplied;
   });
   return status;
 }
@@ -386,15 +469,7 @@ WriteBackStatus WriteBackCached(Connection& connection, const Claim& claim) {
 void Release(Connection& connection, const Claim& claim, const std::string& reason) {
   WithRetry([&] {
     Transaction tx(connection);
-    Statement release = connection.Cached(
-        // The attempt is not counted against the cap: the cap moves up by one instead, so
-        // attempt numbers stay unique in evaluation_attempt.
-        "UPDATE evaluation SET status = 0, max_attempts = max_attempts + 1, worker = NULL, host = "
-        "NULL, claim_token = NULL, lease_expires_at = NULL, started_at = NULL WHERE "
-        "evaluation_id = ? AND status = 1 AND claim_token = ?");
-    release.Bind(1, claim.evaluation_id).Bind(2, claim.claim_token);
-    release.Run();
-    CloseAttempt(connection, claim, "released", reason);
+    ReleaseInTransaction(connection, claim, reason);
     tx.Commit();
   });
 }
@@ -423,14 +498,7 @@ bool ReleaseAfterStorageFull(Connection& connection, const Claim& claim,
 void RecordAttemptError(Connection& connection, const Claim& claim, const std::string& reason) {
   WithRetry([&] {
     Transaction tx(connection);
-    Statement fail = connection.Cached(fmt::format(
-        "UPDATE evaluation SET status = CASE WHEN attempts >= max_attempts THEN 3 ELSE 0 END, "
-        "error = ?, finished_at = CASE WHEN attempts >= max_attempts THEN {} END, claim_token = "
-        "NULL, lease_expires_at = NULL WHERE evaluation_id = ? AND status = 1 AND claim_token = ?",
-        kNowSql));
-    fail.Bind(1, reason).Bind(2, claim.evaluation_id).Bind(3, claim.claim_token);
-    fail.Run();
-    CloseAttempt(connection, claim, "error", reason);
+    RecordAttemptErrorInTransaction(connection, claim, reason);
     tx.Commit();
   });
 }

@@ -1,12 +1,16 @@
-// The evaluation queue protocol (ARCHITECTURE.md §3): atomic claims with leases under
-// BEGIN IMMEDIATE, heartbeats, expiry back to the queue with capped attempts, and a write-back
-// of result and status in one transaction that is a no-op for a finished evaluation.
+// The evaluation queue protocol (ARCHITECTURE.md §3): atomic claims with leases (SQLite: under
+// BEGIN IMMEDIATE; PostgreSQL: row locks, FOR UPDATE SKIP LOCKED), heartbeats, expiry back to the
+// queue with capped attempts, and a write-back of result and status in one transaction that is a
+// no-op for a finished evaluation. A worker claims and writes back in batches (ClaimBatch,
+// WriteBackBatchAndClaim) so that fast evaluations share one commit; every promise below holds
+// for each claim of a batch as for a single claim.
 #pragma once
 
 #include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "engine/core/condition.h"
 #include "engine/core/design_space.h"
@@ -46,12 +50,22 @@ int ExpireLeases(Connection& connection);
 // Claims the highest-priority, oldest queued evaluation, or nullopt when none is queued.
 std::optional<Claim> ClaimNext(Connection& connection, const ClaimRequest& request);
 
+// Claims up to `count` (>= 1) queued evaluations at once, highest priority and oldest first, in
+// one transaction and one commit. Each is claimed as ClaimNext claims one: status running, its own
+// attempt (counted against max_attempts), a lease of request.lease_s; they share one claim token,
+// so that one RenewClaim renews the lease of every claim of the batch still running. A batch is a
+// set of independent claims: each is written back, released or expires on its own. Empty when
+// none is queued.
+std::vector<Claim> ClaimBatch(Connection& connection, const ClaimRequest& request, int count);
+
 // Renews the lease; false when the claim is no longer ours (expired and taken, or finished).
 bool RenewLease(Connection& connection, const Claim& claim, double lease_s);
 
 enum class LeaseRenewal { kRenewed, kLost, kCancelled };
 // RenewLease that says why not: kCancelled when the evaluation was cancelled (`cancel
 // --running`), so that the worker stops the program; kLost when it is no longer ours otherwise.
+// Renews, in the same statement, the lease of every other claim of the same batch (ClaimBatch: the
+// same claim token) that is still running.
 LeaseRenewal RenewClaim(Connection& connection, const Claim& claim, double lease_s);
 
 struct Provenance {
@@ -74,17 +88,50 @@ struct WriteBackAndClaim {
   std::optional<Claim> next;  // its claim, or nullopt (none queued, or not tried)
 };
 // A worker's step from one evaluation to the next: WriteBack, then ClaimNext when `want_next()`
-// is true, with the promises of the two calls. On SQLite it is exactly those two calls, want_next
-// asked between them. On PostgreSQL want_next is asked first and the two are one statement and
-// one commit (store/postgres_queue.h) when every output has a typed result column; the claim
-// leaves the evaluation being written back alone, so the outcome is that of the two calls.
-// `held` is the caller's record of the claim to give back if the call ends in an exception: it is
-// cleared once the write-back has committed and holds the next claim once that is taken.
+// is true (asked first), with the promises of the two calls, in one transaction and one commit:
+// WriteBackBatchAndClaim with one finished claim and a next batch of one. `held` is the caller's
+// record of the claim to give back if the call ends in an exception: it is cleared once the
+// write-back has committed and holds the next claim once that is taken.
 WriteBackAndClaim WriteBackAndClaimNext(Connection& connection, const Claim& claim,
                                         const EvaluationResult& result,
                                         const Provenance& provenance, const ClaimRequest& request,
                                         const std::function<bool()>& want_next,
                                         std::optional<Claim>& held);
+
+// What a worker did with one claim of its batch, for WriteBackBatchAndClaim.
+struct FinishedClaim {
+  enum class Kind {
+    kResult,   // evaluated: WriteBack(claim, result, provenance)
+    kCached,   // WriteBackCached(claim)
+    kRelease,  // not run: Release(claim, reason)
+    kError,    // RecordAttemptError(claim, reason)
+  };
+  Kind kind = Kind::kResult;
+  Claim claim;
+  EvaluationResult result;
+  Provenance provenance;
+  std::string reason;
+};
+
+struct BatchStep {
+  // Per finished claim, in order: kAlreadyFinished where a write-back (kResult, kCached) found
+  // the evaluation finished; kApplied otherwise.
+  std::vector<WriteBackStatus> statuses;
+  std::vector<Claim> next;  // ClaimBatch(next_count), or empty (none queued, or next_count 0)
+};
+// A worker's step from one batch of claims to the next, with one commit (one WAL flush on
+// PostgreSQL, one write transaction on SQLite) for all of it: for each finished claim, in order,
+// what WriteBack, WriteBackCached, Release or RecordAttemptError does, then, when next_count > 0,
+// ClaimBatch(request, next_count); all in one transaction, so all of it takes effect or none
+// (then the claims' leases expire as a dead worker's would). Each write-back keeps WriteBack's
+// promise: it is applied only while its evaluation is open and never changes a finished one, so
+// an evaluation ends done once, whoever writes it back. The claims leave the evaluations written
+// back in the same step alone. `held` is the caller's record of the claims to give back if the
+// call ends in an exception: it holds the finished claims until the commit and the next batch
+// once that is taken.
+BatchStep WriteBackBatchAndClaim(Connection& connection, const std::vector<FinishedClaim>& finished,
+                                 const ClaimRequest& request, int next_count,
+                                 std::vector<Claim>& held);
 
 // Links an existing ok result (Claim::cached_result_id) as the evaluation's result.
 WriteBackStatus WriteBackCached(Connection& connection, const Claim& claim);

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <map>
 
+#include "app/claim_batch_size.h"
 #include "engine/core/seed.h"
 #include "engine/problem/command/command_evaluator.h"
 #include "store/query.h"
@@ -95,7 +96,9 @@ std::string MakeDatabase(const std::string& name, long long done, long long queu
   return path;
 }
 
-// One claimer: claim + write-back until the queue is empty; returns evaluations done.
+// One claimer: claim + write-back until the queue is empty; returns evaluations done. As the
+// worker loop (app/worker_loop.cc) steps: a batch of claims (sized by app/claim_batch_size.h from
+// the evaluations' time), their write-backs and the next batch's claims in one commit.
 long long DrainQueue(const std::string& path, int index) {
   Connection db = Connection::Open(path);
   ClaimRequest request;
@@ -103,14 +106,26 @@ long long DrainQueue(const std::string& path, int index) {
   request.host = "bench";
   long long n = 0;
   const Provenance provenance{"benchmark:hartmann6:v1", "default", 0.0};
-  // As the worker loop (app/worker_loop.cc) steps: write-back and next claim together.
-  std::optional<Claim> held = ClaimNext(db, request);
-  while (held) {
-    const Claim claim = *held;
-    WriteBackAndClaimNext(
-        db, claim, EvaluationResult::Ok({{"f", claim.x[0]}}), provenance, request,
-        [] { return true; }, held);
-    ++n;
+  int batch_size = 1;
+  std::vector<Claim> batch = ClaimBatch(db, request, batch_size);
+  std::vector<Claim> held;
+  while (!batch.empty()) {
+    const auto start = std::chrono::steady_clock::now();
+    std::vector<FinishedClaim> finished;
+    for (const Claim& claim : batch) {
+      FinishedClaim f;
+      f.claim = claim;
+      f.result = EvaluationResult::Ok({{"f", claim.x[0]}});
+      f.provenance = provenance;
+      finished.push_back(std::move(f));
+    }
+    const double evaluation_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() /
+        static_cast<double>(batch.size());
+    batch_size = app::NextClaimBatchSize(batch_size, evaluation_s, request.lease_s);
+    held = batch;
+    n += static_cast<long long>(batch.size());
+    batch = WriteBackBatchAndClaim(db, finished, request, batch_size, held).next;
   }
   return n;
 }

@@ -1,3 +1,4 @@
 rotorstudy_test(app_ego_decisions_test SOURCES ego_decisions_test.cc LIBS rotorstudy_app LABELS fast)
 rotorstudy_test(app_ego_settings_test SOURCES ego_settings_test.cc LIBS rotorstudy_app LABELS fast)
 rotorstudy_test(app_slurm_script_test SOURCES slurm_script_test.cc LIBS rotorstudy_app LABELS fast)
+rotorstudy_test(app_claim_batch_size_test SOURCES claim_batch_size_test.cc LIBS rotorstudy_app LABELS fast)

@@ -91,5 +91,60 @@ TEST_F(PostgresChaos, EightWorkersKilledAtRandomFinishEveryEvaluationExactlyOnce
   EXPECT_GE(PgInt(db, "SELECT count(DISTINCT worker) FROM result"), 4);
 }
 
+TEST_F(PostgresChaos, KilledWorkersWithClaimBatchesFinishEveryEvaluationExactlyOnce) {
+  // A trivial evaluator (hartmann6): each worker claims batches of up to 64 evaluations
+  // (app/claim_batch_size.h) and writes each batch back with the next batch's claims in one
+  // commit, so a SIGKILL lands with a whole batch claimed, some of it evaluated but not written.
+  constexpr int kEvaluations = 3000;
+  constexpr int kWorkers = 8;
+  MustSucceed(Rs({"study", "create", "--spec", Example("hartmann6.toml")}));
+  MustSucceed(
+      Rs({"sample", "hartmann6", "--olh", std::to_string(kEvaluations), "--iterations", "1"}));
+  auto spawn = [&](int slot, int generation) {
+    return Spawn({"worker", "--until-idle", "--quiet", "--lease", "1"},
+                 dir_.File(fmt::format("b{}-{}.err", slot, generation)));
+  };
+  std::vector<pid_t> workers;
+  for (int i = 0; i < kWorkers; ++i) workers.push_back(spawn(i, 0));
+  // The kills start once the workers are at work (their start-up is no part of the test).
+  store::Connection watch = store::Connection::Open(db_);
+  while (PgInt(watch, "SELECT count(*) FROM evaluation WHERE status <> 0") == 0) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  std::mt19937 rng(21);
+  std::uniform_int_distribution<int> victim(0, kWorkers - 1);
+  std::uniform_int_distribution<int> delay_ms(10, 120);
+  for (int k = 1; k <= 10; ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(rng)));
+    const std::size_t slot = static_cast<std::size_t>(victim(rng));
+    kill(workers[slot], SIGKILL);
+    const int code = Wait(workers[slot]);
+    EXPECT_TRUE(code == 128 + SIGKILL || code == 0) << "worker " << slot << " ended with " << code;
+    workers[slot] = spawn(static_cast<int>(slot), k);
+  }
+  for (int i = 0; i < kWorkers; ++i) {
+    EXPECT_EQ(Wait(workers[static_cast<std::size_t>(i)]), 0) << "worker " << i;
+  }
+  store::Connection& db = watch;
+  EXPECT_EQ(PgInt(db, "SELECT count(*) FROM evaluation WHERE status = 2"), kEvaluations);
+  EXPECT_EQ(PgInt(db, "SELECT count(*) FROM result"), kEvaluations);
+  EXPECT_EQ(PgInt(db, "SELECT count(DISTINCT evaluation_id) FROM result"), kEvaluations);
+  EXPECT_EQ(PgInt(db, "SELECT count(*) FROM evaluation_attempt WHERE outcome = 'done'"),
+            kEvaluations);
+  EXPECT_EQ(PgInt(db, "SELECT count(*) FROM evaluation_attempt WHERE outcome IS NULL"), 0);
+  EXPECT_EQ(PgInt(db,
+                  "SELECT count(*) FROM evaluation_attempt WHERE outcome NOT IN ('done', "
+                  "'lease-expired')"),
+            0);
+  // Claims were batched: one claim statement (one started_at) took several evaluations.
+  EXPECT_GE(PgInt(db,
+                  "SELECT max(n) FROM (SELECT count(*) AS n FROM evaluation GROUP BY worker, "
+                  "started_at) AS b"),
+            8);
+  // Kills landed on held batches: their claims expired and were run again.
+  EXPECT_GE(PgInt(db, "SELECT count(*) FROM evaluation_attempt WHERE outcome = 'lease-expired'"),
+            1);
+}
+
 }  // namespace
 }  // namespace rotorstudy::testing

@@ -226,6 +226,101 @@ TEST_P(QueueTest, WriteBackAndClaimNextTakesBackAnotherExpiredClaim) {
             "done\nlease-expired\nopen\n");
 }
 
+TEST_P(QueueTest, ClaimBatchTakesSeveralInClaimOrderUnderOneToken) {
+  const StudyRecord study = MakeStudy();
+  const DesignSpace& space = study.space;
+  Enqueue(db_, study,
+          {space.MakeVector({0.1, 0.0}), space.MakeVector({0.2, 0.0}), space.MakeVector({0.3, 0.0}),
+           space.MakeVector({0.4, 0.0})},
+          {});
+  EnqueueOptions high;
+  high.priority = 5;
+  const auto urgent = Enqueue(db_, study, {space.MakeVector({0.9, 0.0})}, high);
+  const std::vector<Claim> batch = ClaimBatch(db_, Request(0.5), 3);
+  ASSERT_EQ(batch.size(), 3U);
+  EXPECT_EQ(batch[0].evaluation_id, urgent[0].evaluation_id);
+  EXPECT_EQ(batch[0].x[0], 0.9);
+  EXPECT_EQ(batch[1].x[0], 0.1);
+  EXPECT_EQ(batch[2].x[0], 0.2);
+  for (const Claim& c : batch) {
+    EXPECT_EQ(c.attempt, 1);
+    EXPECT_EQ(c.claim_token, batch[0].claim_token);
+    EXPECT_FALSE(c.cached_result_id);
+  }
+  RawDb raw(path_);
+  EXPECT_EQ(raw.Int("SELECT count(*) FROM evaluation WHERE status = 1"), 3);
+  EXPECT_EQ(raw.Int("SELECT count(*) FROM evaluation_attempt WHERE outcome IS NULL"), 3);
+  // One renewal, for the claim being evaluated, renews the whole batch: none expires.
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_EQ(RenewClaim(db_, batch[2], 60.0), LeaseRenewal::kRenewed);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_EQ(ExpireLeases(db_), 0);
+  // The rest of the queue, fewer than asked.
+  EXPECT_EQ(ClaimBatch(db_, Request(), 3).size(), 2U);
+  EXPECT_TRUE(ClaimBatch(db_, Request(), 3).empty());
+}
+
+TEST_P(QueueTest, WriteBackBatchSettlesEachClaimAndClaimsTheNextBatchInOneStep) {
+  const StudyRecord study = MakeStudy();
+  const DesignSpace& space = study.space;
+  Enqueue(db_, study,
+          {space.MakeVector({0.1, 0.0}), space.MakeVector({0.2, 0.0}), space.MakeVector({0.3, 0.0}),
+           space.MakeVector({0.4, 0.0}), space.MakeVector({0.5, 0.0})},
+          {});
+  std::vector<Claim> held = ClaimBatch(db_, Request(), 4);
+  ASSERT_EQ(held.size(), 4U);
+  const std::vector<Claim> batch = held;
+  // The fourth was cancelled while the batch waited: its write-back changes nothing.
+  RawDb raw(path_);
+  raw.Exec("UPDATE evaluation SET status = 4 WHERE evaluation_id = " +
+           std::to_string(batch[3].evaluation_id));
+  std::vector<FinishedClaim> finished(4);
+  for (int i = 0; i < 4; ++i) finished[static_cast<std::size_t>(i)].claim = batch[i];
+  finished[0].result = TypedResult(0.5);
+  finished[0].provenance = TestProvenance();
+  finished[1].kind = FinishedClaim::Kind::kRelease;
+  finished[1].reason = "stopping";
+  finished[2].kind = FinishedClaim::Kind::kError;
+  finished[2].reason = "evaluator error: boom";
+  finished[3].result = OkResult(1.5, -0.2);  // an untyped output: the general write-back
+  finished[3].provenance = TestProvenance();
+  const BatchStep step = WriteBackBatchAndClaim(db_, finished, Request(), 2, held);
+  EXPECT_EQ(step.statuses, (std::vector<WriteBackStatus>{
+                               WriteBackStatus::kApplied, WriteBackStatus::kApplied,
+                               WriteBackStatus::kApplied, WriteBackStatus::kAlreadyFinished}));
+  // The next batch: the released and the failed attempt's evaluation (back in the queue, oldest
+  // first), not the fifth; none of those written back.
+  ASSERT_EQ(step.next.size(), 2U);
+  EXPECT_EQ(step.next[0].evaluation_id, batch[1].evaluation_id);
+  EXPECT_EQ(step.next[1].evaluation_id, batch[2].evaluation_id);
+  EXPECT_EQ(step.next[0].x[0], 0.2);
+  ASSERT_EQ(held.size(), 2U);
+  EXPECT_EQ(held[0].evaluation_id, step.next[0].evaluation_id);
+  EXPECT_EQ(raw.Column("SELECT status FROM evaluation ORDER BY evaluation_id"), "2\n1\n1\n4\n0\n");
+  EXPECT_EQ(raw.Real("SELECT f FROM result"), 0.5);
+  EXPECT_EQ(raw.Int("SELECT count(*) FROM result"), 1);
+  EXPECT_EQ(raw.Column("SELECT coalesce(outcome, 'open') FROM evaluation_attempt ORDER BY "
+                       "evaluation_id, attempt"),
+            "done\nreleased\nopen\nerror\nopen\nsuperseded\n");
+  // The released claim's attempt did not count: the cap moved up by one.
+  EXPECT_EQ(raw.Int("SELECT max_attempts - attempts FROM evaluation WHERE evaluation_id = " +
+                    std::to_string(batch[1].evaluation_id)),
+            raw.Int("SELECT max_attempts - attempts FROM evaluation WHERE evaluation_id = " +
+                    std::to_string(batch[2].evaluation_id)) +
+                1);
+  // Without a next batch: the step only settles.
+  std::vector<FinishedClaim> last(2);
+  for (int i = 0; i < 2; ++i) {
+    last[static_cast<std::size_t>(i)].claim = step.next[static_cast<std::size_t>(i)];
+    last[static_cast<std::size_t>(i)].result = TypedResult(1.0 + i);
+    last[static_cast<std::size_t>(i)].provenance = TestProvenance();
+  }
+  const BatchStep end = WriteBackBatchAndClaim(db_, last, Request(), 0, held);
+  EXPECT_TRUE(end.next.empty());
+  EXPECT_TRUE(held.empty());
+  EXPECT_EQ(raw.Column("SELECT status FROM evaluation ORDER BY evaluation_id"), "2\n2\n2\n4\n0\n");
+}
+
 TEST_P(QueueTest, TypedWriteBackOfAPointDoneMeanwhileLinksTheFirstResult) {
   // Two studies queue the same point; both are claimed before either finishes. The second
   // write-back finds the first's ok result and links it (cached) instead of a second ok row.
