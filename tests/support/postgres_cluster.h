@@ -1,17 +1,33 @@
 // A real PostgreSQL 15 cluster for the tests and benchmarks: initdb and pg_ctl in a temporary
 // directory, as an unprivileged user when the tests run as root (PostgreSQL refuses to run as root:
-// the user `nobody`), listening on a Unix socket only, stopped when the test binary exits. Each
-// call of NewDatabase() creates a fresh, empty database and returns its libpq URI
-// (postgresql://rotorstudy@/NAME?host=SOCKET_DIR). When the cluster cannot start, NewDatabase
-// throws std::runtime_error with the reason and the server's log, which fails the test.
+// the user `nobody`), listening on a Unix socket only. Each call of NewDatabase() creates a fresh,
+// empty database and returns its libpq URI (postgresql://rotorstudy@/NAME?host=SOCKET_DIR). When
+// the cluster cannot start, NewDatabase throws std::runtime_error with the reason and the server's
+// log, which fails the test.
+//
+// The server never outlives the test binary, however the binary ends:
+//  - a normal exit (or exit() from a failed assertion) runs the destructor, which stops the server
+//    (pg_ctl stop -m immediate) and removes the directory; a forked child of the test that calls
+//    exit() does not (the destructor acts only in the process that started the cluster);
+//  - a crash, abort or signal, SIGKILL included, closes the pipe of a watcher process started
+//    with the server (`sh`, in its own session), which then sends the postmaster SIGQUIT
+//    (immediate shutdown), waits for it and removes the directory;
+//  - should both be lost (the machine rebooted, the watcher killed), the next cluster's start-up
+//    sweeps the temporary directory: a rotorstudy-pg-* directory whose owner.pid names a process
+//    of this PID namespace that no longer exists has its postmaster (data/postmaster.pid) stopped
+//    and is removed.
 #pragma once
 
+#include <fcntl.h>
 #include <grp.h>
 #include <pwd.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -19,6 +35,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #ifndef ROTORSTUDY_PG_BINDIR
@@ -61,12 +78,45 @@ class PostgresCluster {
     return "postgresql://rotorstudy@/" + db + "?host=" + socket_dir_;
   }
   const std::string& socket_dir() const { return socket_dir_; }
+  // The cluster's temporary directory (data/, socket/, owner.pid, the logs); empty before start.
+  const std::string& root() const { return root_; }
 
   ~PostgresCluster() {
-    if (!started_) return;
+    if (!started_ || getpid() != owner_pid_) return;  // not in a forked child
     RunAsOwner({Bin("pg_ctl"), "-D", data_dir_, "-m", "immediate", "-w", "stop"});
     std::error_code ignored;
     std::filesystem::remove_all(root_, ignored);
+    if (watcher_fd_ >= 0) close(watcher_fd_);  // the watcher finds nothing left and exits
+  }
+
+  // Stops the servers of test clusters whose owner process is gone and removes their
+  // directories (rotorstudy-pg-* under `temp` with an owner.pid); returns how many.
+  static int SweepStaleClusters(const std::filesystem::path& temp) {
+    int swept = 0;
+    std::error_code error;
+    for (const auto& entry : std::filesystem::directory_iterator(temp, error)) {
+      const std::string name = entry.path().filename().string();
+      if (name.rfind("rotorstudy-pg-", 0) != 0) continue;
+      // "PID PID-NAMESPACE": only a process of this PID namespace can be known to be gone.
+      std::ifstream record(entry.path() / "owner.pid");
+      long owner = 0;
+      std::string space;
+      if (!(record >> owner >> space) || owner <= 0 || space != PidNamespace()) continue;
+      if (ProcessExists(static_cast<pid_t>(owner))) continue;
+      const long postmaster = FirstNumber(entry.path() / "data" / "postmaster.pid");
+      if (postmaster > 0 && ProcessExists(static_cast<pid_t>(postmaster))) {
+        kill(static_cast<pid_t>(postmaster), SIGQUIT);  // immediate shutdown
+        for (int i = 0; i < 100 && ProcessExists(static_cast<pid_t>(postmaster)); ++i) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        }
+        if (ProcessExists(static_cast<pid_t>(postmaster))) {
+          kill(static_cast<pid_t>(postmaster), SIGKILL);
+        }
+      }
+      std::filesystem::remove_all(entry.path(), error);
+      ++swept;
+    }
+    return swept;
   }
 
  private:
@@ -88,7 +138,50 @@ class PostgresCluster {
     }
   }
 
+  static long FirstNumber(const std::filesystem::path& file) {
+    std::ifstream in(file);
+    long value = 0;
+    return (in >> value) ? value : 0;
+  }
+  static bool ProcessExists(pid_t pid) { return kill(pid, 0) == 0 || errno != ESRCH; }
+  static std::string PidNamespace() {
+    std::error_code error;
+    const auto link = std::filesystem::read_symlink("/proc/self/ns/pid", error);
+    return error ? std::string("unknown") : link.string();
+  }
+
+  // The watcher: a shell in its own session that blocks on a pipe whose only writer is this
+  // process (close-on-exec, so no child holds it); end of file means this process is gone.
+  void StartWatcher() {
+    int fds[2];
+    if (pipe(fds) != 0) throw std::runtime_error("pipe for the cluster's watcher failed");
+    const std::string script =
+        "cat >/dev/null; p=$(head -n 1 '" + data_dir_ + "/postmaster.pid' 2>/dev/null); " +
+        "if [ -n \"$p\" ]; then kill -QUIT \"$p\" 2>/dev/null; i=0; " +
+        "while kill -0 \"$p\" 2>/dev/null && [ $i -lt 100 ]; do sleep 0.1; i=$((i+1)); done; " +
+        "kill -KILL \"$p\" 2>/dev/null; fi; rm -rf '" + root_ + "'";
+    const pid_t pid = fork();
+    if (pid < 0) throw std::runtime_error("fork of the cluster's watcher failed");
+    if (pid == 0) {
+      setsid();
+      dup2(fds[0], 0);
+      const int null = open("/dev/null", O_WRONLY);
+      if (null >= 0) {
+        dup2(null, 1);
+        dup2(null, 2);
+      }
+      for (int fd = 3; fd < 1024; ++fd) close(fd);
+      execl("/bin/sh", "sh", "-c", script.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    close(fds[0]);
+    fcntl(fds[1], F_SETFD, FD_CLOEXEC);
+    watcher_fd_ = fds[1];
+  }
+
   void StartOnce() {
+    owner_pid_ = getpid();
+    SweepStaleClusters(std::filesystem::temp_directory_path());
     std::string pattern =
         (std::filesystem::temp_directory_path() / "rotorstudy-pg-XXXXXX").string();
     if (mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
@@ -97,6 +190,7 @@ class PostgresCluster {
     socket_dir_ = root_ + "/socket";
     log_ = root_ + "/server.log";
     std::filesystem::create_directory(socket_dir_);
+    std::ofstream(root_ + "/owner.pid") << owner_pid_ << " " << PidNamespace() << "\n";
     if (geteuid() == 0) {
       const passwd* nobody = getpwnam("nobody");
       if (nobody == nullptr) throw std::runtime_error("no user 'nobody' to run PostgreSQL as");
@@ -119,6 +213,8 @@ class PostgresCluster {
         "-c listen_addresses='' -k " + socket_dir_ +
         (durable_ ? std::string() : std::string(" -c fsync=off -c synchronous_commit=off")) +
         " -c max_connections=100";
+    // Watching from before the start: a start that the test's end interrupts is cleaned up too.
+    StartWatcher();
     if (RunAsOwner({Bin("pg_ctl"), "-D", data_dir_, "-l", log_, "-o", options, "-w", "-t", "60",
                     "start"}) != 0) {
       throw std::runtime_error("pg_ctl start failed: " + ReadLog());
@@ -166,6 +262,8 @@ class PostgresCluster {
   bool durable_ = false;
   bool started_ = false;
   int databases_ = 0;
+  pid_t owner_pid_ = 0;
+  int watcher_fd_ = -1;
 };
 
 }  // namespace rotorstudy::testing
