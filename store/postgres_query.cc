@@ -224,6 +224,28 @@ std::vector<std::string> RunPostgresQuery(Connection& connection, const std::str
       }
     }
   } rollback{connection};
+  // A role with superuser rights or file access (pg_read_server_files, pg_write_server_files,
+  // pg_execute_server_program) runs the query as pg_read_all_data instead: every table and view
+  // readable, nothing else. A role without them runs as itself (README, "Running on a cluster").
+  {
+    Statement powerful = connection.Prepare(
+        "SELECT r.rolsuper OR pg_has_role(current_user, 'pg_read_server_files', 'USAGE') OR "
+        "pg_has_role(current_user, 'pg_write_server_files', 'USAGE') OR "
+        "pg_has_role(current_user, 'pg_execute_server_program', 'USAGE') FROM pg_roles r WHERE "
+        "r.rolname = current_user");
+    if (powerful.Step() && powerful.Int(0) != 0) {
+      powerful.Reset();
+      try {
+        connection.Exec("SET LOCAL ROLE pg_read_all_data");
+      } catch (const StoreError& e) {
+        throw InputError(fmt::format(
+            "query refused: the database role has superuser rights or file access and cannot "
+            "take the role pg_read_all_data ({}); query with a role of its own (README, "
+            "\"Running on a cluster\")",
+            e.what()));
+      }
+    }
+  }
   // SET LOCAL: the limit ends with the transaction.
   connection.Exec(fmt::format("SET LOCAL statement_timeout = {}",
                               timeout_s > 0 ? std::max(1LL, std::llround(timeout_s * 1000.0)) : 0));

@@ -127,6 +127,74 @@ TEST_F(PostgresCli, QueryIsReadOnlyRefusesServerFunctionsAndTimesOut) {
   EXPECT_EQ(db.Int("SELECT count(*) FROM main.evaluation"), 5);
 }
 
+// The README's reader role ("Running on a cluster"): `query` works for a role without write
+// rights, also on a study created after the grants (default privileges), and that role cannot
+// write, through the binary or a connection of its own. A superuser's query runs as
+// pg_read_all_data, without the superuser's rights.
+TEST_F(PostgresCli, QueryWorksForAReadOnlyRoleThatCannotWrite) {
+  MustSucceed(Rs({"study", "create", "--spec", Example("branin.toml")}));
+  MustSucceed(Rs({"sample", "branin", "--olh", "5", "--iterations", "1"}));
+  MustSucceed(Rs({"worker", "--until-idle", "--quiet"}));
+  const std::string name = db_.substr(db_.find("@/") + 2, db_.find('?') - db_.find("@/") - 2);
+  // The README's commands, run by the store's owner (here the cluster's user `rotorstudy`).
+  PostgresCluster::Instance().Admin(
+      "CREATE ROLE reader LOGIN; GRANT USAGE ON SCHEMA main TO reader; GRANT SELECT ON ALL TABLES "
+      "IN SCHEMA main TO reader; ALTER DEFAULT PRIVILEGES FOR ROLE rotorstudy IN SCHEMA main "
+      "GRANT SELECT ON TABLES TO reader;",
+      name);
+  std::string reader = db_;
+  reader.replace(reader.find("rotorstudy@"), std::string("rotorstudy@").size(), "reader@");
+  const auto as_reader = [&](const std::vector<std::string>& args) {
+    std::vector<std::string> argv = {"--db", reader, "--quiet"};
+    argv.insert(argv.end(), args.begin(), args.end());
+    return RunBinary(argv, {}, dir_.path());
+  };
+  const RunResult count = as_reader(
+      {"query", "branin", "--csv",
+       "SELECT count(*) AS n, current_user AS who, (SELECT rolsuper FROM pg_roles WHERE rolname "
+       "= current_user) AS super FROM v_evaluations WHERE status = 'done'"});
+  MustSucceed(count);
+  EXPECT_EQ(count.out, "n,who,super\n5,reader,0\n");
+  const RunResult best = as_reader({"query", "branin", "--csv", "SELECT objective FROM v_best"});
+  MustSucceed(best);
+  EXPECT_EQ(best.out, "objective\nf\n");
+  // A study created after the grants: its views are readable too.
+  MustSucceed(Rs({"study", "create", "--spec", Example("hartmann6.toml")}));
+  const RunResult later =
+      as_reader({"query", "hartmann6", "--csv", "SELECT count(*) AS n FROM v_evaluations"});
+  MustSucceed(later);
+  EXPECT_EQ(later.out, "n\n0\n");
+  // The reader cannot write: not through the binary's writing commands...
+  const RunResult enqueue = as_reader({"enqueue", "branin", "--point", "1,2"});
+  EXPECT_NE(enqueue.exit_code, 0);
+  EXPECT_NE(enqueue.err.find("permission denied"), std::string::npos) << enqueue.err;
+  // ...nor through a connection of its own, outside `query`'s read-only transaction.
+  store::ConnectionOptions existing;
+  existing.create = false;
+  store::Connection direct = store::Connection::Open(reader, existing);
+  for (const char* write :
+       {"DELETE FROM main.evaluation", "UPDATE main.result SET f = 0",
+        "INSERT INTO main.condition_parameter SELECT * FROM main.condition_parameter", "CREATE TABLE main.t (x int)",
+        "DROP VIEW main.v_best"}) {
+    try {
+      direct.Exec(write);
+      ADD_FAILURE() << "the reader wrote: " << write;
+    } catch (const StoreError& e) {
+      EXPECT_EQ(e.kind(), StoreErrorKind::kReadOnly) << write << ": " << e.what();
+    }
+  }
+  PgDb db(db_);
+  EXPECT_EQ(db.Int("SELECT count(*) FROM main.evaluation WHERE status = 2"), 5);
+  // The superuser's query runs as pg_read_all_data: a superuser-only function is refused by
+  // the server (not by the deny-list, which does not name it).
+  const RunResult who = Rs({"query", "branin", "--csv", "SELECT current_user AS who"});
+  MustSucceed(who);
+  EXPECT_EQ(who.out, "who\npg_read_all_data\n");
+  const RunResult logfile = Rs({"query", "branin", "SELECT pg_current_logfile()"});
+  EXPECT_EQ(logfile.exit_code, 1);
+  EXPECT_NE(logfile.err.find("permission denied"), std::string::npos) << logfile.err;
+}
+
 TEST_F(PostgresCli, AKilledWorkersClaimIsReclaimedAndEveryEvaluationFinishesOnce) {
   // A slow external model, so that the kill lands mid-evaluation.
   const std::string spec = WriteFile(
