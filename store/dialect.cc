@@ -172,6 +172,10 @@ std::optional<std::string> StoredViewSql(Connection& connection, const std::stri
   return s.Text(0);
 }
 
+const char* PaddingNull(const Connection& connection) {
+  return connection.backend() == Backend::kPostgres ? "CAST(NULL AS DOUBLE PRECISION)" : "NULL";
+}
+
 const char* ClaimLockClause(const Connection& connection) {
   return IsPostgres(connection) ? " FOR UPDATE SKIP LOCKED" : "";
 }

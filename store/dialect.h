@@ -77,6 +77,11 @@ const char* RowLockClause(const Connection& connection);
 // CONFLICT (point_id) WHERE status = 'ok' DO NOTHING"; SQLite's write lock rules the race out.
 const char* ResultConflictClause(const Connection& connection);
 
+// The value a global view's arm gives a design variable or output column that its study does not
+// have: NULL on SQLite; on PostgreSQL a NULL of the columns' type (DOUBLE PRECISION), since a
+// UNION of untyped NULLs resolves to text and then refuses the double of a later arm.
+const char* PaddingNull(const Connection& connection);
+
 // Lets the database reclaim log space after a full disk (SQLite: a passive WAL checkpoint).
 void ReclaimLogSpace(Connection& connection);
 

@@ -143,8 +143,10 @@ std::string EvaluationsViewSql(const StudyColumns& study, const std::string& vie
 
 // One arm per (objective, condition): the lean subquery finds the best evaluation id through the
 // result columns (or result_value) without computing the wide row of every candidate.
+// padding_null: PaddingNull (dialect.h), the `value` of a study without objectives.
 std::string BestViewSql(const StudyColumns& study, const std::string& view_name,
-                        const std::string& evaluations_view, bool temporary) {
+                        const std::string& evaluations_view, bool temporary,
+                        const char* padding_null) {
   std::vector<std::string> arms;
   // PostgreSQL plans on its own: a plain JOIN where SQLite's plan is fixed by CROSS JOIN and
   // INDEXED BY.
@@ -186,8 +188,8 @@ std::string BestViewSql(const StudyColumns& study, const std::string& view_name,
   }
   if (arms.empty()) {
     // No objective declared: an empty view with the same columns.
-    arms.push_back(fmt::format("SELECT NULL AS objective, NULL AS value, v.* FROM {} v WHERE 1 = 0",
-                               QuoteIdentifier(evaluations_view)));
+    arms.push_back(fmt::format("SELECT NULL AS objective, {} AS value, v.* FROM {} v WHERE 1 = 0",
+                               padding_null, QuoteIdentifier(evaluations_view)));
   }
   std::string sql =
       fmt::format("CREATE {}VIEW {} AS\n", temporary ? "TEMP " : "", QuoteIdentifier(view_name));
@@ -236,8 +238,9 @@ void CreateGlobalViews(Connection& connection, const std::vector<StudyColumns>& 
       std::string arm = fmt::format("SELECT {} AS study", QuoteLiteral(study.name));
       for (const auto& lead : leading) arm += ", " + lead;
       for (const auto& column : all_columns) {
-        arm += have.count(FoldCase(column)) ? fmt::format(", {}", QuoteIdentifier(column))
-                                            : fmt::format(", NULL AS {}", QuoteIdentifier(column));
+        arm += have.count(FoldCase(column))
+                   ? fmt::format(", {}", QuoteIdentifier(column))
+                   : fmt::format(", {} AS {}", PaddingNull(connection), QuoteIdentifier(column));
       }
       arm += fmt::format(" FROM {}", QuoteIdentifier(std::string(prefix) + StudySlug(study.name)));
       arms.push_back(arm);
@@ -381,7 +384,8 @@ void RebuildAllViews(Connection& connection) {
     StudyColumns study = LoadStudyColumns(connection, id, result_columns);
     const std::string slug = StudySlug(study.name);
     connection.Exec(EvaluationsViewSql(study, "v_evaluations_" + slug, false));
-    connection.Exec(BestViewSql(study, "v_best_" + slug, "v_evaluations_" + slug, false));
+    connection.Exec(BestViewSql(study, "v_best_" + slug, "v_evaluations_" + slug, false,
+                                PaddingNull(connection)));
     studies.push_back(std::move(study));
   }
   CreateGlobalViews(connection, studies);
@@ -392,7 +396,8 @@ void CreateStudyViews(Connection& connection, std::int64_t study_id) {
   StudyColumns study = LoadStudyColumns(connection, study_id, result_columns);
   const std::string slug = StudySlug(study.name);
   connection.Exec(EvaluationsViewSql(study, "v_evaluations_" + slug, false));
-  connection.Exec(BestViewSql(study, "v_best_" + slug, "v_evaluations_" + slug, false));
+  connection.Exec(BestViewSql(study, "v_best_" + slug, "v_evaluations_" + slug, false,
+                              PaddingNull(connection)));
   DropGeneratedViews(connection, true);
   std::vector<StudyColumns> studies;
   for (std::int64_t id : StudyIds(connection)) {
@@ -412,7 +417,7 @@ void CreateScopedTempViews(Connection& connection, const std::string& study_name
   const StudyColumns study =
       LoadStudyColumns(connection, study_id, ResultOutputColumns(connection));
   connection.Exec(EvaluationsViewSql(study, "v_evaluations", true));
-  connection.Exec(BestViewSql(study, "v_best", "v_evaluations", true));
+  connection.Exec(BestViewSql(study, "v_best", "v_evaluations", true, PaddingNull(connection)));
 }
 
 }  // namespace rotorstudy::store

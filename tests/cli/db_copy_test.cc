@@ -118,6 +118,15 @@ class DbCopy : public CliTest {
     // A cancelled evaluation, so that unfinished queue states travel too.
     MustSucceed(Rs({"enqueue", "branin", "--point", "5,5"}));
     MustSucceed(Rs({"cancel", "branin"}));
+    // An HHC run (issue 17, fast level): hhc_update and hhc_transfer rows, v_hhc_updates.
+    const std::string hhc = WriteFile(
+        "hhc.toml",
+        "[study]\nname = \"hhc\"\nseed = 5\n[problem]\nkind = \"rotor\"\nconfiguration = 1\n"
+        "variant = \"table9.1\"\nconditions = [\"bvi\"]\nfidelity = \"fast\"\n[noise]\n"
+        "enabled = false\n[flaps]\nlayout = \"dual-servo\"\n[active]\nupdates = 2\n");
+    MustSucceed(Rs({"study", "create", "--spec", hhc, "--quiet"}));
+    MustSucceed(Rs({"enqueue", "hhc", "--design", "baseline", "--quiet"}));
+    MustSucceed(Rs({"worker", "hhc", "--until-idle", "--quiet"}));
   }
 
   RunResult Query(const std::string& db, const std::string& sql) {
@@ -148,11 +157,13 @@ TEST_F(DbCopy, EveryStudyToPostgresWithEveryViewAndTableEqual) {
   const std::string pg = PostgresCluster::Instance().NewDatabase();
   const RunResult copy = Rs({"db", "copy", "--from", db_, "--to", pg});
   MustSucceed(copy);
-  EXPECT_NE(copy.out.find("copied 3 studies (branin, zdt1-ego, branin-ego)"), std::string::npos)
+  EXPECT_NE(copy.out.find("copied 4 studies (branin, zdt1-ego, branin-ego, hhc)"),
+            std::string::npos)
       << copy.out;
-  // The history is there: not only equal, also not empty.
-  for (const char* view : {"v_evaluations", "v_best", "v_fits", "v_optimization", "v_sensitivity",
-                           "v_ego_progress", "v_pareto"}) {
+  // The history is there: not only equal, also not empty (the HHC run's rows among it).
+  for (const char* view :
+       {"v_evaluations", "v_best", "v_fits", "v_optimization", "v_sensitivity", "v_ego_progress",
+        "v_pareto", "v_hhc_updates", "hhc_update", "hhc_transfer"}) {
     const RunResult n = Query(pg, std::string("SELECT count(*) AS n FROM main.") + view);
     MustSucceed(n);
     EXPECT_NE(n.out, "n\n0\n") << view;
@@ -184,7 +195,8 @@ TEST_F(DbCopy, OneStudyWithStudy) {
   store::Connection copy = store::Connection::Open(pg);
   int compared = 0;
   for (const std::string& name : Relations(db_, "view")) {
-    if (name.find("branin") != std::string::npos) {
+    const bool of_hhc = name.size() > 4 && name.compare(name.size() - 4, 4, "_hhc") == 0;
+    if (name.find("branin") != std::string::npos || of_hhc) {
       EXPECT_TRUE(Columns(copy, name).empty()) << name << " was copied";
       continue;
     }
@@ -199,7 +211,9 @@ TEST_F(DbCopy, OneStudyWithStudy) {
     } else if (name != "v_queue") {
       EXPECT_EQ(Rows(source, name, columns, where), rows) << name;
       // zdt1-ego's EGO fits are not stored, and a benchmark study has no HHC run.
-      if (name != "v_fits" && name != "v_hhc_updates") EXPECT_NE(rows, "") << name;
+      if (name != "v_fits" && name != "v_hhc_updates") {
+        EXPECT_NE(rows, "") << name;
+      }
     }
     ++compared;
   }

@@ -174,8 +174,8 @@ TEST_F(PostgresCli, QueryWorksForAReadOnlyRoleThatCannotWrite) {
   store::Connection direct = store::Connection::Open(reader, existing);
   for (const char* write :
        {"DELETE FROM main.evaluation", "UPDATE main.result SET f = 0",
-        "INSERT INTO main.condition_parameter SELECT * FROM main.condition_parameter", "CREATE TABLE main.t (x int)",
-        "DROP VIEW main.v_best"}) {
+        "INSERT INTO main.condition_parameter SELECT * FROM main.condition_parameter",
+        "CREATE TABLE main.t (x int)", "DROP VIEW main.v_best"}) {
     try {
       direct.Exec(write);
       ADD_FAILURE() << "the reader wrote: " << write;
