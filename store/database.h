@@ -20,6 +20,14 @@
 //  - A finished evaluation (done, failed, cancelled) never becomes queued or running again, and
 //    its result is written once: the queue (store/queue.h) checks the status inside the
 //    transaction that writes, under the row's lock.
+//  - Batches (store/queue.h ClaimBatch, WriteBackBatchAndClaim): a worker may claim k >= 1
+//    evaluations in one transaction and write them back, with the next batch's claims, in one
+//    transaction: one commit (one WAL flush on PostgreSQL with fsync and synchronous_commit on)
+//    for k evaluations. Each claim of a batch keeps every promise of a single claim (its own
+//    attempt, lease, expiry and write-back-once), the batch's leases are renewed together, and a
+//    batch step is atomic like any Transaction: after a crash its claims are as the last commit
+//    left them, and their leases expire as a dead worker's do. k is chosen by the worker from the
+//    evaluation time (app/claim_batch_size.h).
 //  - Errors: every failing backend call throws StoreError with the backend's message and the
 //    statement, and a StoreErrorKind the caller may act on: kBusy (SQLite BUSY/LOCKED;
 //    PostgreSQL serialization failure 40001, deadlock 40P01, lock not available 55P03) is worth

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <regex>
 
 #include "store/sqlite.h"
@@ -193,20 +194,22 @@ void ReclaimLogSpace(Connection& connection) {
 }
 
 DialectLimits Limits(const Connection& connection) {
-  DialectLimits limits;
-  if (sqlite3* db = SqliteHandle(connection)) {
-    limits.max_columns = sqlite3_limit(db, SQLITE_LIMIT_COLUMN, -1);
-    limits.max_expression_depth = sqlite3_limit(db, SQLITE_LIMIT_EXPR_DEPTH, -1);
-    limits.max_compound_select = sqlite3_limit(db, SQLITE_LIMIT_COMPOUND_SELECT, -1);
-    return limits;
-  }
   // PostgreSQL: a select list holds at most 1664 entries (MaxTupleAttributeNumber); identifiers
   // are truncated past NAMEDATALEN - 1 = 63 bytes. It has no expression depth or compound limit
   // of its own (only max_stack_depth), so SQLite's defaults keep the two backends alike.
+  DialectLimits limits;
   limits.max_columns = 1664;
   limits.max_expression_depth = 1000;
   limits.max_compound_select = 500;
   limits.max_identifier_bytes = 63;
+  // The smaller backend's limits on both, so that a study made on one fits the other (db copy).
+  if (sqlite3* db = SqliteHandle(connection)) {
+    limits.max_columns = std::min(limits.max_columns, sqlite3_limit(db, SQLITE_LIMIT_COLUMN, -1));
+    limits.max_expression_depth =
+        std::min(limits.max_expression_depth, sqlite3_limit(db, SQLITE_LIMIT_EXPR_DEPTH, -1));
+    limits.max_compound_select =
+        std::min(limits.max_compound_select, sqlite3_limit(db, SQLITE_LIMIT_COMPOUND_SELECT, -1));
+  }
   return limits;
 }
 

@@ -91,6 +91,9 @@ struct DialectLimits {
   int max_compound_select = 0;   // arms of a UNION ALL
   int max_identifier_bytes = 0;  // 0: no limit
 };
+// The limits a study's views must fit, the same on both backends: the smaller backend's
+// (PostgreSQL's 1664 select-list entries and 63-byte identifiers, SQLite's expression depth and
+// compound-select limit), so that a study created on either can be copied to the other.
 DialectLimits Limits(const Connection& connection);
 
 }  // namespace rotorstudy::store

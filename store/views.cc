@@ -286,7 +286,8 @@ void CheckViewCapacity(Connection& connection, const StudyViewShape& study) {
   const int max_depth = limits.max_expression_depth;
   const int max_arms = limits.max_compound_select;
   if (limits.max_identifier_bytes > 0) {
-    // PostgreSQL truncates longer identifiers, which would make two names one.
+    // PostgreSQL truncates longer identifiers, which would make two names one; refused on both
+    // backends (docs/schema.md, "Names and identifiers").
     std::vector<std::string> identifiers = {"v_evaluations_" + StudySlug(study.name),
                                             "v_best_" + StudySlug(study.name)};
     identifiers.insert(identifiers.end(), study.variables.begin(), study.variables.end());
@@ -294,10 +295,9 @@ void CheckViewCapacity(Connection& connection, const StudyViewShape& study) {
     for (const std::string& identifier : identifiers) {
       if (static_cast<int>(identifier.size()) > limits.max_identifier_bytes) {
         throw SpecError(fmt::format(
-            "study '{}': the name '{}' is {} bytes, longer than the {} bytes a {} identifier "
-            "holds",
-            study.name, identifier, identifier.size(), limits.max_identifier_bytes,
-            ToString(connection.backend())));
+            "study '{}': the name '{}' is {} bytes, longer than the {} bytes a PostgreSQL "
+            "identifier holds (the limit on both backends)",
+            study.name, identifier, identifier.size(), limits.max_identifier_bytes));
       }
     }
   }
@@ -308,7 +308,8 @@ void CheckViewCapacity(Connection& connection, const StudyViewShape& study) {
   if (2 + fixed + own > allowed) {
     throw SpecError(fmt::format(
         "study '{}' has {} design variables and {} outputs: its views would have {} columns, "
-        "more than the {} rotorstudy allows (SQLite holds {}); at most {} variables and outputs",
+        "more than the {} rotorstudy allows (the smaller backend, PostgreSQL, holds {}); at most "
+        "{} variables and outputs",
         study.name, study.variables.size(), study.outputs.size(), 2 + fixed + own, allowed,
         max_columns, allowed - 2 - fixed));
   }
@@ -332,7 +333,7 @@ void CheckViewCapacity(Connection& connection, const StudyViewShape& study) {
     throw SpecError(fmt::format(
         "study '{}' would widen the global views v_evaluations and v_best of this database to {} "
         "columns ({} names of its own, {} of the other studies), more than the {} rotorstudy "
-        "allows (SQLite holds {}); create it in a database of its own",
+        "allows (the smaller backend, PostgreSQL, holds {}); create it in a database of its own",
         study.name, global, with_new - fixed, static_cast<long long>(names.size()) - with_new,
         allowed, max_columns));
   }

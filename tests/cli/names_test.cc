@@ -105,10 +105,11 @@ TEST_F(NamesCli, StudiesWhoseNamesDifferInCaseShareOneGlobalColumn) {
 }
 
 TEST_F(NamesCli, AStudyWiderThanItsViewsIsRefusedAndTheFileKeepsWorking) {
-  // v_best_<study> has 20 fixed columns: 1880 variables and outputs fit (1900 = 2000 - 100).
-  ExpectRefused(Create("wide.toml", CommandSpec("wide", Names("a", 1880), {"y"})),
-                {"study 'wide' has 1880 design variables and 1 outputs", "1901 columns",
-                 "at most 1880 variables and outputs"});
+  // v_best_<study> has 20 fixed columns: 1544 variables and outputs fit (1564 = 1664 - 100, the
+  // smaller backend's limit, PostgreSQL's select list, also on SQLite).
+  ExpectRefused(Create("wide.toml", CommandSpec("wide", Names("a", 1544), {"y"})),
+                {"study 'wide' has 1544 design variables and 1 outputs", "1565 columns",
+                 "at most 1544 variables and outputs"});
   ExpectFileStillWorks(1);
   ExpectRefused(Create("wider.toml", CommandSpec("wider", Names("a", 2500), {"y"})),
                 {"2521 columns"});
@@ -117,7 +118,7 @@ TEST_F(NamesCli, AStudyWiderThanItsViewsIsRefusedAndTheFileKeepsWorking) {
   // Each fits alone, but the global views hold the union of every study's names.
   MustSucceed(Create("w1.toml", CommandSpec("w1", Names("a", 1000), {"y"})));
   ExpectRefused(Create("w2.toml", CommandSpec("w2", Names("b", 900), {"z"})),
-                {"study 'w2' would widen the global views", "more than the 1900"});
+                {"study 'w2' would widen the global views", "more than the 1564"});
   // The same names as w1 add nothing to the union.
   MustSucceed(Create("w3.toml", CommandSpec("w3", Names("a", 1000), {"y"})));
   ExpectFileStillWorks(3);
@@ -125,6 +126,24 @@ TEST_F(NamesCli, AStudyWiderThanItsViewsIsRefusedAndTheFileKeepsWorking) {
       Rs({"query", "w1", "SELECT count(*) AS n FROM pragma_table_info('v_evaluations')", "--csv"});
   MustSucceed(q);
   EXPECT_EQ(q.out, "n\n1019\n");
+}
+
+// PostgreSQL's 63-byte identifiers, enforced on SQLite too (docs/schema.md, "Names and
+// identifiers"): a name of 63 bytes is taken, of 64 refused, and so is a study name whose view
+// name (v_evaluations_<name>) would be longer.
+TEST_F(NamesCli, IdentifiersLongerThanSixtyThreeBytesAreRefusedOnEitherBackend) {
+  const std::string longest(63, 'v');
+  MustSucceed(Create("ok.toml", CommandSpec("ok", {longest}, {"y"})));
+  ExpectRefused(Create("long.toml", CommandSpec("long", {longest + "w"}, {"y"})),
+                {"the name '" + longest + "w' is 64 bytes, longer than the 63 bytes"});
+  ExpectRefused(Create("out.toml", CommandSpec("out", {"t"}, {std::string(64, 'o')})),
+                {"is 64 bytes"});
+  // v_evaluations_ is 14 bytes: a study name of 50 bytes makes a 64-byte view name.
+  const std::string study(50, 's');
+  ExpectRefused(Create("study.toml", CommandSpec(study, {"t"}, {"y"})),
+                {"the name 'v_evaluations_" + study + "' is 64 bytes"});
+  MustSucceed(Create("study49.toml", CommandSpec(study.substr(1), {"t"}, {"y"})));
+  ExpectFileStillWorks(3);
 }
 
 TEST_F(NamesCli, TooManyConstraintsAreRefusedAndTheFileKeepsWorking) {
