@@ -38,3 +38,7 @@ add_dependencies(cli_db_copy_test rotorstudy)
 rotorstudy_test(cli_postgres_chaos_test SOURCES postgres_chaos_test.cc LIBS rotorstudy_store rotorstudy_engine SQLite::SQLite3 LABELS "cluster;slow")
 target_compile_definitions(cli_postgres_chaos_test PRIVATE ROTORSTUDY_PG_BINDIR="${ROTORSTUDY_PG_BINDIR}")
 add_dependencies(cli_postgres_chaos_test rotorstudy)
+# Fault injection at every statement of a claim and of a batch step, on a real PostgreSQL cluster.
+rotorstudy_test(cli_postgres_fault_test SOURCES postgres_fault_test.cc LIBS rotorstudy_store rotorstudy_engine SQLite::SQLite3 LABELS "cluster;slow")
+target_compile_definitions(cli_postgres_fault_test PRIVATE ROTORSTUDY_PG_BINDIR="${ROTORSTUDY_PG_BINDIR}")
+add_dependencies(cli_postgres_fault_test rotorstudy)

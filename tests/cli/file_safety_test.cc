@@ -120,7 +120,11 @@ TEST_F(FileSafetyCli, AWorkerPastTheFileSizeLimitStopsWithOneLineAndLosesNothing
         EXPECT_NE(line.find("rotorstudy: error: "), std::string::npos) << line;
         EXPECT_NE(line.find(db_), std::string::npos) << line;
         EXPECT_NE(line.find("file size limit"), std::string::npos) << line;
-        if (line.find("when its lease expires") != std::string::npos) ++leased;
+        // A claimer names each claim of its batch that it could not give back.
+        for (std::size_t at = line.find("when its lease expires"); at != std::string::npos;
+             at = line.find("when its lease expires", at + 1)) {
+          ++leased;
+        }
       }
       ExpectNothingLost(60, leased);
       const long long done = Db(db_).Int("SELECT count(*) FROM evaluation WHERE status = 2");
