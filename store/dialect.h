@@ -82,6 +82,11 @@ const char* RowLockClause(const Connection& connection);
 // CONFLICT (point_id) WHERE status = 'ok' DO NOTHING"; SQLite's write lock rules the race out.
 const char* ResultConflictClause(const Connection& connection);
 
+// The value a global view's arm gives a design variable or output column that its study does not
+// have: NULL on SQLite; on PostgreSQL a NULL of the columns' type (DOUBLE PRECISION), since a
+// UNION of untyped NULLs resolves to text and then refuses the double of a later arm.
+const char* PaddingNull(const Connection& connection);
+
 // Lets the database reclaim log space after a full disk (SQLite: a passive WAL checkpoint).
 void ReclaimLogSpace(Connection& connection);
 
@@ -91,6 +96,9 @@ struct DialectLimits {
   int max_compound_select = 0;   // arms of a UNION ALL
   int max_identifier_bytes = 0;  // 0: no limit
 };
+// The limits a study's views must fit, the same on both backends: the smaller backend's
+// (PostgreSQL's 1664 select-list entries and 63-byte identifiers, SQLite's expression depth and
+// compound-select limit), so that a study created on either can be copied to the other.
 DialectLimits Limits(const Connection& connection);
 
 }  // namespace rotorstudy::store

@@ -144,8 +144,10 @@ std::string EvaluationsViewSql(const StudyColumns& study, const std::string& vie
 
 // One arm per (objective, condition): the lean subquery finds the best evaluation id through the
 // result columns (or result_value) without computing the wide row of every candidate.
+// padding_null: PaddingNull (dialect.h), the `value` of a study without objectives.
 std::string BestViewSql(const StudyColumns& study, const std::string& view_name,
-                        const std::string& evaluations_view, bool temporary) {
+                        const std::string& evaluations_view, bool temporary,
+                        const char* padding_null) {
   std::vector<std::string> arms;
   // PostgreSQL plans on its own: a plain JOIN where SQLite's plan is fixed by CROSS JOIN and
   // INDEXED BY.
@@ -187,8 +189,8 @@ std::string BestViewSql(const StudyColumns& study, const std::string& view_name,
   }
   if (arms.empty()) {
     // No objective declared: an empty view with the same columns.
-    arms.push_back(fmt::format("SELECT NULL AS objective, NULL AS value, v.* FROM {} v WHERE 1 = 0",
-                               QuoteIdentifier(evaluations_view)));
+    arms.push_back(fmt::format("SELECT NULL AS objective, {} AS value, v.* FROM {} v WHERE 1 = 0",
+                               padding_null, QuoteIdentifier(evaluations_view)));
   }
   std::string sql =
       fmt::format("CREATE {}VIEW {} AS\n", temporary ? "TEMP " : "", QuoteIdentifier(view_name));
@@ -301,7 +303,8 @@ void CheckViewCapacity(Connection& connection, const StudyViewShape& study) {
   const int max_depth = limits.max_expression_depth;
   const int max_arms = limits.max_compound_select;
   if (limits.max_identifier_bytes > 0) {
-    // PostgreSQL truncates longer identifiers, which would make two names one.
+    // PostgreSQL truncates longer identifiers, which would make two names one; refused on both
+    // backends (docs/schema.md, "Names and identifiers").
     std::vector<std::string> identifiers = {"v_evaluations_" + StudySlug(study.name),
                                             "v_best_" + StudySlug(study.name)};
     identifiers.insert(identifiers.end(), study.variables.begin(), study.variables.end());
@@ -309,10 +312,9 @@ void CheckViewCapacity(Connection& connection, const StudyViewShape& study) {
     for (const std::string& identifier : identifiers) {
       if (static_cast<int>(identifier.size()) > limits.max_identifier_bytes) {
         throw SpecError(fmt::format(
-            "study '{}': the name '{}' is {} bytes, longer than the {} bytes a {} identifier "
-            "holds",
-            study.name, identifier, identifier.size(), limits.max_identifier_bytes,
-            ToString(connection.backend())));
+            "study '{}': the name '{}' is {} bytes, longer than the {} bytes a PostgreSQL "
+            "identifier holds (the limit on both backends)",
+            study.name, identifier, identifier.size(), limits.max_identifier_bytes));
       }
     }
   }
@@ -323,7 +325,8 @@ void CheckViewCapacity(Connection& connection, const StudyViewShape& study) {
   if (2 + fixed + own > allowed) {
     throw SpecError(fmt::format(
         "study '{}' has {} design variables and {} outputs: its views would have {} columns, "
-        "more than the {} rotorstudy allows (SQLite holds {}); at most {} variables and outputs",
+        "more than the {} rotorstudy allows (the smaller backend, PostgreSQL, holds {}); at most "
+        "{} variables and outputs",
         study.name, study.variables.size(), study.outputs.size(), 2 + fixed + own, allowed,
         max_columns, allowed - 2 - fixed));
   }
@@ -347,7 +350,7 @@ void CheckViewCapacity(Connection& connection, const StudyViewShape& study) {
     throw SpecError(fmt::format(
         "study '{}' would widen the global views v_evaluations and v_best of this database to {} "
         "columns ({} names of its own, {} of the other studies), more than the {} rotorstudy "
-        "allows (SQLite holds {}); create it in a database of its own",
+        "allows (the smaller backend, PostgreSQL, holds {}); create it in a database of its own",
         study.name, global, with_new - fixed, static_cast<long long>(names.size()) - with_new,
         allowed, max_columns));
   }
@@ -399,7 +402,8 @@ void RebuildAllViews(Connection& connection) {
     StudyColumns study = LoadStudyColumns(connection, id, result_columns);
     const std::string slug = StudySlug(study.name);
     connection.Exec(EvaluationsViewSql(study, "v_evaluations_" + slug, false));
-    connection.Exec(BestViewSql(study, "v_best_" + slug, "v_evaluations_" + slug, false));
+    connection.Exec(BestViewSql(study, "v_best_" + slug, "v_evaluations_" + slug, false,
+                                PaddingNull(connection)));
     studies.push_back(std::move(study));
   }
   CreateGlobalViews(connection, studies);
@@ -410,7 +414,8 @@ void CreateStudyViews(Connection& connection, std::int64_t study_id) {
   StudyColumns study = LoadStudyColumns(connection, study_id, result_columns);
   const std::string slug = StudySlug(study.name);
   connection.Exec(EvaluationsViewSql(study, "v_evaluations_" + slug, false));
-  connection.Exec(BestViewSql(study, "v_best_" + slug, "v_evaluations_" + slug, false));
+  connection.Exec(BestViewSql(study, "v_best_" + slug, "v_evaluations_" + slug, false,
+                              PaddingNull(connection)));
   DropGeneratedViews(connection, true);
   std::vector<StudyColumns> studies;
   for (std::int64_t id : StudyIds(connection)) {
@@ -430,7 +435,7 @@ void CreateScopedTempViews(Connection& connection, const std::string& study_name
   const StudyColumns study =
       LoadStudyColumns(connection, study_id, ResultOutputColumns(connection));
   connection.Exec(EvaluationsViewSql(study, "v_evaluations", true));
-  connection.Exec(BestViewSql(study, "v_best", "v_evaluations", true));
+  connection.Exec(BestViewSql(study, "v_best", "v_evaluations", true, PaddingNull(connection)));
 }
 
 }  // namespace rotorstudy::store
