@@ -20,6 +20,8 @@ const std::vector<CommandEntry>& CommandTable() {
       {"eval", "run one evaluation from a spec, or a stored one again", SetupEval},
       {"verify", "evaluate a study's best designs at another fidelity and compare", SetupVerify},
       {"hhc", "higher-harmonic flap control: run one controlled evaluation", SetupHhc},
+      {"active", "active/passive studies: HHC on a study's passive optimum at each W_alpha",
+       SetupActive},
       {"blade", "blade analyses: modes and fan plot, hover stability and root locus", SetupBlade},
       {"db", "database maintenance (upgrade, backup, copy)", SetupDb},
       {"slurm", "write an sbatch job-array script of workers for a study", SetupSlurm},

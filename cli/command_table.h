@@ -42,6 +42,7 @@ void SetupPredict(CLI::App& command, GlobalOptions& options);
 void SetupOptimize(CLI::App& command, GlobalOptions& options);
 void SetupGsa(CLI::App& command, GlobalOptions& options);
 void SetupVerify(CLI::App& command, GlobalOptions& options);
+void SetupActive(CLI::App& command, GlobalOptions& options);
 void SetupReport(CLI::App& command, GlobalOptions& options);
 
 }  // namespace rotorstudy::cli

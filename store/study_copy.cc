@@ -54,6 +54,7 @@ std::vector<TableSpec> Tables(const std::string& in) {
   const std::string sensitivity_runs = ids("sensitivity_run_id", "sensitivity_run");
   const std::string optimization_runs = ids("optimization_run_id", "optimization_run");
   const std::string ego_runs = ids("ego_run_id", "ego_run");
+  const std::string active_runs = ids("active_run_id", "active_run");
   const std::string results = fmt::format(
       "SELECT result_id FROM main.evaluation WHERE {} AND result_id IS NOT NULL", study);
   const std::string points = fmt::format(
@@ -220,6 +221,20 @@ std::vector<TableSpec> Tables(const std::string& in) {
        "",
        in_set("ego_run_id", ego_runs),
        {{"ego_run_id", "ego_run"}, {"point_id", "design_point"}, {"evaluation_id", "evaluation"}},
+       "",
+       Match::kNone},
+      // An active/passive run (0011) with the members among the copied evaluations: copying a
+      // study alone leaves out its runs' members in companion studies that are not copied.
+      {"active_run",
+       "active_run_id",
+       study + " AND parent_evaluation_id IN (" + evaluations + ")",
+       {to_study, {"parent_evaluation_id", "evaluation"}},
+       "",
+       Match::kNone},
+      {"active_run_member",
+       "",
+       in_set("active_run_id", active_runs) + " AND " + in_set("evaluation_id", evaluations),
+       {{"active_run_id", "active_run"}, {"evaluation_id", "evaluation"}},
        "",
        Match::kNone},
   };

@@ -57,8 +57,8 @@ StudyFootprint DeleteStudy(Connection& connection, const std::string& name) {
     // Children before parents: PostgreSQL checks a reference when the cascade that removes
     // the referenced row runs, not when the whole delete ends, so the rows that point at the
     // study's evaluations, fits and samples go first (SQLite ends in the same state).
-    for (const char* table : {"sensitivity_run", "optimization_run", "ego_run", "pareto_set",
-                              "surrogate_fit", "evaluation", "study"}) {
+    for (const char* table : {"active_run", "sensitivity_run", "optimization_run", "ego_run",
+                              "pareto_set", "surrogate_fit", "evaluation", "study"}) {
       Statement s = connection.Prepare(fmt::format("DELETE FROM {} WHERE study_id = ?", table));
       s.Bind(1, study.id);
       s.Run();
