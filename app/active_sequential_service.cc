@@ -150,6 +150,12 @@ ActiveSequentialReport RunActiveSequential(const ActiveSequentialRequest& reques
           "trailing-edge flaps (add [flaps] layout = \"dual-servo\" or \"plain\" to its spec)",
           study.name));
     }
+    if (report.second == "j_n" && !spec.noise.enabled) {
+      throw InputError(fmt::format(
+          "study '{}' has [noise] enabled = false: vibration+noise control needs the noise model "
+          "(j_n); enable [noise] or use --control vibration+power",
+          study.name));
+    }
     if (request.from_evaluation == "best") {
       report.parent_evaluation_id = BestEvaluation(db, study);
     } else {

@@ -55,7 +55,8 @@ struct ActiveSequentialReport {
 };
 
 // Throws NotFoundError for an unknown study or evaluation; InputError for a study without
-// [flaps], a control other than vibration+noise or vibration+power, a W_α outside [0, 1], an
+// [flaps] (or without [noise] for vibration+noise), a control other than vibration+noise or
+// vibration+power, a W_α outside [0, 1], an
 // evaluation that is not done and ok, a study with no feasible design ("best"), or a companion
 // name taken by another study.
 ActiveSequentialReport RunActiveSequential(const ActiveSequentialRequest& request);

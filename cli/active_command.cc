@@ -137,6 +137,12 @@ void SetupActive(CLI::App& command, GlobalOptions& options) {
       throw UsageError(FlagMessage("--control", "'" + args->control + "'",
                                    "must be one of vibration+noise, vibration+power"));
     }
+    const std::string& from = args->from_evaluation;
+    if (from != "best" && (from.empty() || from.size() > 18 ||
+                           from.find_first_not_of("0123456789") != std::string::npos)) {
+      throw UsageError(
+          FlagMessage("--from-evaluation", "'" + from + "'", "must be an evaluation id or best"));
+    }
     app::ActiveSequentialRequest request = *args;
     request.db_path = options.db_path;
     request.quiet = options.quiet || *json;

@@ -171,6 +171,18 @@ TEST_F(ActiveSequentialCli, RefusesAStudyWithoutFlapsAndAnotherControl) {
   EXPECT_NE(bad.err.find("--control: 'vibration' must be one of vibration+noise, vibration+power"),
             std::string::npos)
       << bad.err;
+  // vibration+noise needs the noise model; the flapped study "seq" of kSpec has it disabled.
+  MustSucceed(Rs({"study", "create", "--spec", WriteFile("seq.toml", kSpec)}));
+  const RunResult quiet = Rs({"active", "sequential", "seq", "--control", "vibration+noise"});
+  EXPECT_EQ(quiet.exit_code, 1) << quiet.err;
+  EXPECT_NE(quiet.err.find("vibration+noise control needs the noise model"), std::string::npos)
+      << quiet.err;
+  const RunResult from = Rs(
+      {"active", "sequential", "seq", "--control", "vibration+power", "--from-evaluation", "x1"});
+  EXPECT_EQ(from.exit_code, 2) << from.err;
+  EXPECT_NE(from.err.find("--from-evaluation: 'x1' must be an evaluation id or best"),
+            std::string::npos)
+      << from.err;
   const RunResult w =
       Rs({"active", "sequential", "plain", "--control", "vibration+noise", "--w-alpha", "0.5,2"});
   EXPECT_EQ(w.exit_code, 2) << w.err;

@@ -56,6 +56,11 @@ std::vector<FlagCase> OutOfRangeFlags() {
 
   const std::vector<std::string> ego = {"ego", "run", "branin", "--jobs", "0"};
   add({"ego", "run", "branin"}, "--jobs", {"-1", "257"});
+  const std::vector<std::string> active = {"active", "sequential", "branin", "--control",
+                                           "vibration+power"};
+  add(active, "--jobs", {"-1", "257"});
+  add(active, "--updates", {"0", "101"});
+  add_list(active, "--w-alpha", "0.5,1.5", "1.5");
   add(ego, "--batch", {"0", "-1", "1001"});
   add(ego, "--max-iterations", {"0", "-1", "100001"});
   add(ego, "--max-evaluations", {"-1", "100000001"});
