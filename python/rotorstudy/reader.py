@@ -10,9 +10,10 @@ from . import columns as _columns
 from .backend import open_backend
 from .errors import NotADatabaseError, SchemaVersionError, StudyNotFoundError
 
-# The schema versions this reader was written against (migrations/0001 … 0009). It reads the
+# The schema versions this reader was written against (migrations/0001 … 0011; 0011 adds the
+# active_run tables, which it does not read). It reads the
 # latest only, as the rotorstudy binary does: an older file needs `rotorstudy db upgrade`.
-SCHEMA_VERSION = 10
+SCHEMA_VERSION = 11
 KNOWN_SCHEMA_VERSIONS = tuple(range(1, SCHEMA_VERSION + 1))
 
 # Environment variable that hides pandas (any value but "", "0"): every method returns lists.
