@@ -164,6 +164,11 @@ TEST_F(UsabilityCli, FlagsMeanOneThingInEveryCommand) {
   EXPECT_EQ(dir.exit_code, 2);
   EXPECT_NE(dir.err.find("draws one picture; give a file name ending in .svg"), std::string::npos)
       << dir.err;
+  const RunResult hhc = RunBinary({"hhc", "run", "--spec",
+                                   SourceDir() + "/examples/rotor/baseline_plain_flap.toml",
+                                   "--design", "baseline", "--control", "power", "--plot", "h.svg"});
+  EXPECT_EQ(hhc.exit_code, 2);
+  EXPECT_NE(hhc.err.find("draws several pictures; give a directory"), std::string::npos) << hhc.err;
   // The study is positional for the worker too (--study stays an alias), the worker's own limit
   // is --max-claims, and --json reports what it did.
   MustSucceed(Rs({"study", "create", "--spec", zc}));
@@ -194,6 +199,14 @@ TEST_F(UsabilityCli, EgoRunReportsAsJson) {
   EXPECT_EQ(s["iterations"], 2);
   EXPECT_EQ(s["stop_reason"], "max_iterations");
   EXPECT_EQ(s["interrupted_by"], nullptr);
+  // ego status draws one picture: a directory is refused, a .svg file is written.
+  const RunResult as_dir = Rs({"ego", "status", "branin-ego", "--plot", dir_.File("conv")});
+  EXPECT_EQ(as_dir.exit_code, 2);
+  EXPECT_NE(as_dir.err.find("draws one picture; give a file name ending in .svg"),
+            std::string::npos)
+      << as_dir.err;
+  MustSucceed(Rs({"ego", "status", "branin-ego", "--plot", dir_.File("conv.svg")}));
+  EXPECT_TRUE(std::filesystem::exists(dir_.File("conv.svg")));
   Db db(db_);
   EXPECT_DOUBLE_EQ(s["best"]["value"].get<double>(),
                    db.Real("SELECT min(f) FROM v_evaluations_branin_ego"));
