@@ -2,6 +2,8 @@
 // runs), never over the source or an existing file without --force, whole or not at all.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include "tests/cli/limits_fixture.h"
 
 namespace rotorstudy::testing {
@@ -28,7 +30,7 @@ class BackupCli : public LimitsCli {
     EXPECT_EQ(db.Int("SELECT count(*) FROM v_evaluations_branin WHERE status = 'done'"), done);
     const RunResult status = RunBinary({"--db", copy, "status", "branin", "--json"});
     EXPECT_EQ(status.exit_code, 0) << status.err;
-    EXPECT_NE(status.out.find(fmt::format("\"done\": {}", done)), std::string::npos) << status.out;
+    EXPECT_EQ(nlohmann::json::parse(status.out).value("done", -1LL), done) << status.out;
     return done;
   }
 };

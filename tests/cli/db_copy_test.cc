@@ -210,8 +210,8 @@ TEST_F(DbCopy, OneStudyWithStudy) {
       EXPECT_EQ(rows, "") << name << ": branin's rows stayed behind";
     } else if (name != "v_queue") {
       EXPECT_EQ(Rows(source, name, columns, where), rows) << name;
-      // zdt1-ego's EGO fits are not stored, and a benchmark study has no HHC run.
-      if (name != "v_fits" && name != "v_hhc_updates") {
+      // zdt1-ego's EGO fits are not stored, and a benchmark study has no HHC or active run.
+      if (name != "v_fits" && name != "v_hhc_updates" && name != "v_active_runs") {
         EXPECT_NE(rows, "") << name;
       }
     }

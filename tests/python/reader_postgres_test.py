@@ -212,6 +212,8 @@ class SameOnBothStores:
             self.assertEqual(list(g.keys()), names)
             for k, v in r.items():
                 expected = json.loads(v) if k in ("u_deg", "z", "z_predicted") and v else v
+                if k == "accepted" and v is not None:
+                    expected = bool(v)  # a flag the reader types as bool
                 self.assertTrue(base.same(g[k], expected), f"{k}: {g[k]!r} != {expected!r}")
 
     def test_sql_with_placeholders(self):
