@@ -133,6 +133,9 @@ StageResult HhcStage(const RotorDesignContext&, RotorEvaluationState& state) {
   setup.options = state.fidelity.flight;
   setup.control = active.Control();
   setup.noise = state.options->noise.options;
+  // The carpet the noise stage computes (rotor_noise_stage.cc): horizontal in the air when asked.
+  setup.noise.carpet.tilt_about_y_rad =
+      state.options->noise.carpet_horizontal ? -state.forward_flight.trim.shaft_angle : 0.0;
   setup.thickness_ratio = state.options->noise.thickness_ratio;
   setup.noise_observers = active.NoiseObservers();
   setup.carpet_margin_db = active.carpet_margin_db;
