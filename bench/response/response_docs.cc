@@ -359,10 +359,11 @@ void FixedPoint() {
       const auto& ff = detail["forward_flight"];
       std::printf(
           "final: j_v %.6e f4z_ratio %.3f updates %.0f residual %.2e revolutions %d trim "
-          "iterations %d jacobians %d rhs %lld\n",
+          "iterations %d jacobians %d rhs %lld stop %s\n",
           r.Output("j_v"), r.Output("f4z_ratio"), r.Output("wake_updates"),
           r.Output("wake_residual"), ff["revolutions"].get<int>(), ff["iterations"].get<int>(),
-          ff["jacobians"].get<int>(), ff["rhs_evaluations"].get<long long>());
+          ff["jacobians"].get<int>(), ff["rhs_evaluations"].get<long long>(),
+          ff["wake_stop"].get<std::string>().c_str());
     }
     std::fflush(stdout);
   } while (!all.eof());

@@ -28,7 +28,11 @@ namespace {
 // fails.
 // 4: the carpet and skid-microphone acoustics (Farassat 1A; outputs j_n, j_n_smooth, bvispl_*,
 // nh06…nh17) at the conditions of the [noise] section; loads and motion unchanged.
-constexpr int kRotorModelVersion = 4;
+// 5: standard and high stop on the wake–trim fixed point: 4 relaxation sweeps per update, a
+// 0.5 % circulation tolerance or a 2 % load band over 6 updates, and the near-reverse-flow
+// stations (U_T < 0.2 ΩR) holding their wake circulation (rotor_fidelity.cc; the configuration 1
+// baseline's standard BVI J_V 4.25·10⁻³ → 5.08·10⁻³).
+constexpr int kRotorModelVersion = 5;
 
 }  // namespace
 

@@ -24,6 +24,21 @@ constexpr int kWakeUpdateBudget = 30;
 // convergence, 0.3 by 1–2 cm and 1–2.6 % (docs/physics.md §4.4).
 constexpr double kCirculationDamping = 0.5;
 constexpr double kGeometryRelaxation = 0.3;
+// The fixed point's stop (rotor model 5, docs/physics.md §4.4). With 2 sweeps per update and a
+// 1 % circulation tolerance the configuration 1 baseline stopped at J_V 4.25·10⁻³, 16 % below
+// the value every solver reaches in 40 updates (5.04–5.09·10⁻³): the wake geometry's slow mode
+// needs more relaxation per circulation update. 4 sweeps and 0.5 % stop on it (5.08·10⁻³ in 17
+// updates, 4 more −0.05 %).
+constexpr int kSweepsPerUpdate = 4;
+constexpr double kWakeTolerance = 0.005;
+// Near-reverse-flow stations hold their wake circulation (ForwardFlightOptions).
+constexpr double kHoldBelowTangential = 0.2;
+// The second test, for a fixed point whose circulation stays noisy while the loads settle:
+// J_V and every 4/rev component within 2 % over 6 fully trimmed updates whose residuals are at
+// most 3 % (the 2 % on each load).
+constexpr double kLoadBand = 0.02;
+constexpr int kLoadBandUpdates = 6;
+constexpr double kLoadBandResidual = 0.03;
 // Explicit Euler along the wake paths (seed Eq. 4.45 as printed): with the trapezoidal rule the
 // young tip vortices near the lateral disk edges kept moving 4–8 cm per sweep and the 4 demo EGO
 // designs that failed did not converge in 30 updates; with Euler they converge in 14–21, and the
@@ -49,7 +64,12 @@ void RelaxedFreeWake(double wake_step_deg, rotor::ForwardFlightOptions& f) {
   f.wake.integration = kWakePathIntegration;
   f.wake_updates = kWakeUpdateBudget;
   f.wake_circulation_relaxation = kCirculationDamping;
-  f.relaxation_sweeps = 2;
+  f.relaxation_sweeps = kSweepsPerUpdate;
+  f.wake_circulation_tolerance = kWakeTolerance;
+  f.wake_hold_below_tangential = kHoldBelowTangential;
+  f.wake_load_band = kLoadBand;
+  f.wake_load_band_updates = kLoadBandUpdates;
+  f.wake_load_band_residual = kLoadBandResidual;
 }
 
 constexpr FidelityPresetRow kFidelityPresets[] = {
@@ -136,6 +156,11 @@ constexpr FidelitySettingRow kFidelitySettings[] = {
      }},
     {"extra_wake_updates", [](double v, auto&, auto& f) { f.extra_wake_updates = Rounded(v); }},
     {"wake_load_tolerance", [](double v, auto&, auto& f) { f.wake_load_tolerance = v; }},
+    {"wake_load_band", [](double v, auto&, auto& f) { f.wake_load_band = v; }},
+    {"wake_hold_ut", [](double v, auto&, auto& f) { f.wake_hold_below_tangential = v; }},
+    {"wake_load_band_updates",
+     [](double v, auto&, auto& f) { f.wake_load_band_updates = Rounded(v); }},
+    {"wake_load_band_residual", [](double v, auto&, auto& f) { f.wake_load_band_residual = v; }},
     {"trim_solver",  // 0 Broyden, 1 KINSOL Newton with line search
      [](double v, auto&, auto& f) {
        f.trim_solver =
@@ -173,7 +198,7 @@ std::string RotorFidelity::Canonical() const {
       "inflow={},wake_step={},wake_revs={},updates={},sweeps={},core={},growth={},relax={},dual={}/"
       "{},"
       "gw={},gtol={},fp={}/{}/{},extra={},tol={},{},iters={},path={},free={},dcore={},gavg={},"
-      "bound={}{}{}{})",
+      "bound={}{}{}{}{}{})",
       level, static_cast<int>(m.attached_flow), m.dynamic_stall ? 1 : 0, m.prandtl_glauert ? 1 : 0,
       FormatExact(m.lift_curve_slope), FormatExact(m.profile_drag), m.num_strips,
       FormatExact(m.root_cutout), static_cast<int>(m.spacing), FormatExact(f.azimuth_step_deg),
@@ -196,6 +221,13 @@ std::string RotorFidelity::Canonical() const {
           : fmt::format(",trim={}", rotor::ToString(f.trim_solver)),
       f.wake_load_tolerance == 0.0 ? std::string()
                                    : fmt::format(",ltol={}", FormatExact(f.wake_load_tolerance)),
+      f.wake_hold_below_tangential == 0.0
+          ? std::string()
+          : fmt::format(",hold={}", FormatExact(f.wake_hold_below_tangential)),
+      f.wake_load_band == 0.0
+          ? std::string()
+          : fmt::format(",band={}/{}/{}", FormatExact(f.wake_load_band), f.wake_load_band_updates,
+                        FormatExact(f.wake_load_band_residual)),
       // RK4 ignores the CVODE tolerances: they name themselves only with CVODE.
       f.integration.method == rotor::TimeIntegratorMethod::kRk4
           ? std::string()

@@ -55,6 +55,7 @@ StageResult ForwardFlightStage(const RotorDesignContext& design, RotorEvaluation
                                     {"wake_updates", ff.wake_updates},
                                     {"wake_solver", rotor::ToString(fid.flight.wake_solver)},
                                     {"wake_residual", ff.wake_residual},
+                                    {"wake_stop", rotor::ToString(ff.wake_stop)},
                                     {"wake_geometry_rms_m", ff.wake_geometry_rms_m},
                                     {"wake_history", wake_history},
                                     {"rhs_evaluations", ff.rhs_evaluations},

@@ -38,6 +38,43 @@ bool LoadsStationary(const WakeUpdateRecord& before, const WakeUpdateRecord& aft
          group(after.vibratory_nd.moment_magnitude, before.vibratory_nd.moment_magnitude);
 }
 
+// ForwardFlightOptions::wake_load_band over the last wake_load_band_updates records of history.
+bool LoadBandMet(const std::vector<WakeUpdateRecord>& history, const ForwardFlightOptions& o) {
+  const int k = o.wake_load_band_updates;
+  if (o.wake_load_band <= 0.0 || k < 2 || static_cast<int>(history.size()) < k) return false;
+  const auto first = history.end() - k;
+  double j_min = first->j_v, j_max = first->j_v, j_sum = 0.0;
+  std::array<double, 6> lo{}, hi{};
+  double force_scale = 0.0, moment_scale = 0.0;
+  for (int c = 0; c < 3; ++c) {
+    lo[c] = hi[c] = first->vibratory_nd.force_magnitude[c];
+    lo[c + 3] = hi[c + 3] = first->vibratory_nd.moment_magnitude[c];
+  }
+  for (auto it = first; it != history.end(); ++it) {
+    if (!it->full_tolerance || !(it->circulation_residual <= o.wake_load_band_residual)) {
+      return false;
+    }
+    j_min = std::min(j_min, it->j_v);
+    j_max = std::max(j_max, it->j_v);
+    j_sum += it->j_v;
+    for (int c = 0; c < 3; ++c) {
+      const double f = it->vibratory_nd.force_magnitude[c];
+      const double m = it->vibratory_nd.moment_magnitude[c];
+      lo[c] = std::min(lo[c], f);
+      hi[c] = std::max(hi[c], f);
+      lo[c + 3] = std::min(lo[c + 3], m);
+      hi[c + 3] = std::max(hi[c + 3], m);
+      force_scale = std::max(force_scale, f);
+      moment_scale = std::max(moment_scale, m);
+    }
+  }
+  if (!(j_max - j_min <= o.wake_load_band * j_sum / k)) return false;
+  for (int c = 0; c < 6; ++c) {
+    if (!(hi[c] - lo[c] <= o.wake_load_band * (c < 3 ? force_scale : moment_scale))) return false;
+  }
+  return true;
+}
+
 // U_T / ΩR below which a station is left out of the wake residual (Solver::WakeMap).
 constexpr double kResidualMinTangential = 0.1;
 
@@ -500,10 +537,14 @@ FixedPointStep Solver::WakeMap(const std::vector<double>& u, std::vector<double>
   const double mu = flight_.speed_ratio * std::cos(z_(2 * na_) - flight_.flight_path_angle);
   double peak = 0.0, change = 0.0, sum2 = 0.0;
   std::size_t at = 0, counted = 0;
+  const double min_tangential =
+      std::max(kResidualMinTangential, options_.wake_hold_below_tangential);
   for (std::size_t i = 0; i < g->size(); ++i) {
     const int jj = static_cast<int>(i) / ns_all;
     const double r = model_.strips()[static_cast<int>(i) % ns_all].r_m / model_.radius();
-    if (r + mu * std::sin(kTwoPi * jj / j_all) < kResidualMinTangential) continue;
+    const double ut = r + mu * std::sin(kTwoPi * jj / j_all);
+    if (ut < options_.wake_hold_below_tangential) (*g)[i] = u[i];
+    if (ut < min_tangential) continue;
     ++counted;
     peak = std::max(peak, std::abs((*g)[i]));
     const double d = std::abs((*g)[i] - u[i]);
@@ -534,8 +575,15 @@ FixedPointStep Solver::WakeMap(const std::vector<double>& u, std::vector<double>
   result_.wake_geometry_rms_m = w.geometry_rms_m;
   previous_residual_ = w.circulation_residual;
   const double tol = options_.wake_circulation_tolerance;
-  if (tol > 0.0 && final_trim && w.circulation_residual <= tol && loads_stationary) {
-    return FixedPointStep::kConverged;
+  if (tol > 0.0 && final_trim) {
+    // The first test met names the stop; extra_wake_updates after it do not rename it.
+    const bool circulation_met = w.circulation_residual <= tol && loads_stationary;
+    if (circulation_met || LoadBandMet(result_.wake_history, options_)) {
+      if (result_.wake_stop == WakeStopTest::kNone) {
+        result_.wake_stop = circulation_met ? WakeStopTest::kCirculation : WakeStopTest::kLoadBand;
+      }
+      return FixedPointStep::kConverged;
+    }
   }
   return FixedPointStep::kContinue;
 }
@@ -652,6 +700,7 @@ ResponseTermination Solver::SolveWake(std::string* stage) {
   if (tol > 0.0 && fp.status != FixedPointStatus::kConverged) {
     return ResponseTermination::kWakeNotConverged;
   }
+  if (tol <= 0.0) result_.wake_stop = WakeStopTest::kFixedCount;
   auto final_wake = std::make_shared<WakeStart>();
   final_wake->num_azimuths = wake_->NumAzimuths();
   final_wake->num_ages = wake_->NumAges();
@@ -854,11 +903,16 @@ ForwardFlightResult Solver::Complete(ResponseTermination t, const std::string& s
         residuals +=
             fmt::format("{}{:.3e}", residuals.empty() ? "" : ", ", h[i].circulation_residual);
       }
+      const std::string band =
+          options_.wake_load_band > 0.0
+              ? fmt::format(", load band {:.1e} over {} updates not met", options_.wake_load_band,
+                            options_.wake_load_band_updates)
+              : std::string();
       result_.message = fmt::format(
           "wake-trim fixed point not converged: {} wake updates ({}), circulation residuals of "
-          "the last updates {} (tolerance {:.1e} of Gamma_max), geometry change {:.3e} m",
+          "the last updates {} (tolerance {:.1e} of Gamma_max){}, geometry change {:.3e} m",
           result_.wake_updates, ToString(options_.wake_solver), residuals,
-          options_.wake_circulation_tolerance, result_.wake_geometry_rms_m);
+          options_.wake_circulation_tolerance, band, result_.wake_geometry_rms_m);
       break;
     }
     case ResponseTermination::kNotRun:
@@ -868,6 +922,20 @@ ForwardFlightResult Solver::Complete(ResponseTermination t, const std::string& s
 }
 
 }  // namespace
+
+const char* ToString(WakeStopTest t) {
+  switch (t) {
+    case WakeStopTest::kNone:
+      return "none";
+    case WakeStopTest::kCirculation:
+      return "circulation";
+    case WakeStopTest::kLoadBand:
+      return "load band";
+    case WakeStopTest::kFixedCount:
+      return "fixed count";
+  }
+  return "unknown";
+}
 
 const char* ToString(ResponseTermination t) {
   switch (t) {
@@ -927,6 +995,19 @@ bool ForwardFlightOptions::IsValid(std::string* why) const {
   }
   if (!(wake_load_tolerance >= 0.0 && wake_load_tolerance < 1.0)) {
     return check.Fail("wake_load_tolerance", wake_load_tolerance, "must be in [0, 1)");
+  }
+  if (!(wake_hold_below_tangential >= 0.0 && wake_hold_below_tangential < 1.0)) {
+    return check.Fail("wake_hold_below_tangential", wake_hold_below_tangential,
+                      "must be in [0, 1)");
+  }
+  if (!(wake_load_band >= 0.0 && wake_load_band < 1.0)) {
+    return check.Fail("wake_load_band", wake_load_band, "must be in [0, 1)");
+  }
+  if (wake_load_band_updates < 2) {
+    return check.Fail("wake_load_band_updates", wake_load_band_updates, "must be >= 2");
+  }
+  if (!(wake_load_band_residual > 0.0 && wake_load_band_residual < 1.0)) {
+    return check.Fail("wake_load_band_residual", wake_load_band_residual, "must be in (0, 1)");
   }
   if (!(wake_circulation_tolerance >= 0.0 && wake_circulation_tolerance < 1.0)) {
     return check.Fail("wake_circulation_tolerance", wake_circulation_tolerance,

@@ -82,6 +82,15 @@ struct WakeUpdateRecord {
   double power_w = 0.0;            // J_P of the trimmed revolution [W]
 };
 
+// The convergence test that ended the wake–trim fixed point (ForwardFlightOptions).
+enum class WakeStopTest : int {
+  kNone = 0,
+  kCirculation = 1,  // wake_circulation_tolerance (and wake_load_tolerance when set)
+  kLoadBand = 2,     // wake_load_band over wake_load_band_updates updates
+  kFixedCount = 3,   // the legacy fixed count (wake_circulation_tolerance = 0)
+};
+const char* ToString(WakeStopTest t);
+
 struct ForwardFlightOptions {
   // RK4 step, or CVODE's output step (loads, ONERA switches); 360 / step a multiple of Nb.
   double azimuth_step_deg = 1.0;
@@ -110,6 +119,24 @@ struct ForwardFlightOptions {
   // force (moment). The circulation test alone stops many designs while J_V still moves by
   // several per cent per update (docs/physics.md §4.4).
   double wake_load_tolerance = 0.0;
+  // A second way to converge, for conditions whose circulation stays noisy while the loads
+  // settle (at µ = 0.35 the stall and reverse-flow switches keep the RMS residual at 0.7–3 %
+  // with J_V steady to ± 2 %; docs/physics.md §4.4): the last wake_load_band_updates updates
+  // were trimmed to the final tolerances, each left a circulation residual of at most
+  // wake_load_band_residual, and over them J_V spans at most wake_load_band of its mean and
+  // each 4/rev hub force (moment) magnitude at most that fraction of the largest force (moment).
+  // 0 = off. ForwardFlightResult::wake_stop says which test ended the iteration.
+  // Stations whose U_T / ΩR = r/R + µ sin ψ is below this keep the circulation the wake
+  // carried into the update (the Drees stage's, or the warm start's) and are left out of the
+  // residual: at µ = 0.35 the stall and flow-direction switches of the inboard retreating
+  // stations (ψ ≈ 310–340°) changed their Γ by up to 1.6 Γ_max from one trim to the next, kept
+  // the residual at 1–7 % and the 4/rev loads wandering by ± 5 %; held below 0.2 (≤ 4 % of the
+  // tip's dynamic pressure) the DS baselines converge in 4–7 updates, the BVI ones are unchanged
+  // to 0.02 % (docs/physics.md §4.4). 0 = every station follows the trim.
+  double wake_hold_below_tangential = 0.0;
+  double wake_load_band = 0.0;
+  int wake_load_band_updates = 6;
+  double wake_load_band_residual = 0.03;
   // Fixed-point method: KINSOL Anderson acceleration (depth wake_anderson_depth) or damped
   // relaxation; both damped by wake_circulation_relaxation.
   FixedPointMethod wake_solver = FixedPointMethod::kAnderson;
@@ -178,8 +205,10 @@ struct ForwardFlightResult {
   int iterations = 0;   // Broyden iterations, all stages
   int revolutions = 0;  // integrated revolutions (all step sizes)
   int jacobians = 0;
-  int wake_updates = 0;              // wake updates run (including extra_wake_updates)
-  double wake_residual = 0.0;        // circulation residual of the last update (WakeUpdateRecord)
+  int wake_updates = 0;        // wake updates run (including extra_wake_updates)
+  double wake_residual = 0.0;  // circulation residual of the last update (WakeUpdateRecord)
+  // Which test ended the wake–trim fixed point (kNone without a free wake or when not converged).
+  WakeStopTest wake_stop = WakeStopTest::kNone;
   double wake_geometry_rms_m = 0.0;  // geometry change of the last update's last sweep [m]
   std::vector<WakeUpdateRecord> wake_history;   // every update, in order
   std::shared_ptr<const WakeStart> final_wake;  // the wake of the solution (free wake only)

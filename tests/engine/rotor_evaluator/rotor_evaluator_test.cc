@@ -141,7 +141,7 @@ TEST(RotorEvaluator, IdentityNamesTheModelAndItsSettings) {
   o.aircraft.weight_coefficient = 0.006;
   const RotorEvaluator b(2, rotor::BaselineVariant::kTable8_1, o);
   EXPECT_NE(a.Identity(), b.Identity());
-  for (const char* part : {"rotor/4", "rotor-structure/", "configuration=2", "fast(", "standard(",
+  for (const char* part : {"rotor/5", "rotor-structure/", "configuration=2", "fast(", "standard(",
                            "dual=0.1/0.5", "high(", "cw=0.005"}) {
     EXPECT_NE(a.Identity().find(part), std::string::npos) << part << "\n" << a.Identity();
   }

@@ -9,7 +9,10 @@
 //     same fixed point, agree within kLoadChange at a tight tolerance;
 // (4) a budget too small to converge is a failed evaluation with the residuals in the reason;
 // (5) the optional load-stationarity stop (wake_load_tolerance) does what it says — a check of
-//     the option's contract against its own definition, not a validation of the physics.
+//     the option's contract against its own definition, not a validation of the physics;
+// (6) at the DS condition (µ = 0.35) both baselines converge, and 4 more updates move J_V by
+//     less than kDsJvChange;
+// (7) the load-band stop of the levels does what it says (the option's contract).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -30,23 +33,25 @@
 namespace rotorstudy::problem {
 namespace {
 
-constexpr double kLoadChange = 0.02;  // issue item 1: 2 %, for J_V after 4 more updates
-// Each 4/rev component: measured drifts after convergence reach 7 % (M4X, M4Y of configuration 1
-// with the Euler path integration of model version 3; docs/physics.md §4.4), so the issue's 2 %
-// per component is not met; this bound guards against a regression from the measured state.
-constexpr double kComponentChange = 0.08;
-constexpr double kWakeTolerance = 0.01;  // the standard level's wake_circulation_tolerance
-// Configuration 2 (Table 8.1 blade) away from its baseline: J_V meets the issue's 2 % (measured
-// 0.7–1.4 %), its components are held to a regression guard on the measured state.
+constexpr double kLoadChange = 0.02;  // issue item 1: 2 %, for J_V and each 4/rev load
+constexpr double kComponentChange = kLoadChange;
+constexpr double kWakeTolerance = 0.005;  // the standard level's wake_circulation_tolerance
+constexpr double kLoadBand = 0.02;        // and its wake_load_band, over 6 updates
+// At µ = 0.35 the advancing tip's stall switches (ψ ≈ 70–80°, the outer two strips) still move
+// J_V by up to 3 % between updates after convergence on configuration 1 (docs/physics.md §4.4);
+// a regression guard on the measured state, above the issue's 2 %.
+constexpr double kDsJvChange = 0.04;
 constexpr double kConfig2JvChange = kLoadChange;
-constexpr double kConfig2ComponentChange = 0.10;
-// Two starts (Drees, neighbour's wake) and two solvers (Anderson, relaxation) end at loads that
-// differ by more than the issue's 2 %: measured J_V 3.1 % (starts) and 7.6 % (solvers), the
-// components up to 10 % and 13 %. The fixed point is met in the circulation (RMS ≤ 1 % and
-// 0.4 % of Γ_max), but the 4/rev loads, small differences of large blade loads, are sensitive
-// below that; regression guards on the measured state (docs/physics.md §4.4).
-constexpr double kStartJvChange = 0.05, kStartComponentChange = 0.15;
-constexpr double kSolverJvChange = 0.10, kSolverComponentChange = 0.18;
+// Configuration 2 (Table 8.1 blade): J_V meets the issue's 2 % (measured ≤ 0.5 %), the
+// components of its baseline do not (F4Y 5.1 %, M4Y 5.0 %; the other designs ≤ 2.6 %): a
+// regression guard on the measured state at rotor model 5.
+constexpr double kConfig2ComponentChange = 0.07;
+// Two starts (Drees, neighbour's wake): the issue's 2 %.
+constexpr double kStartJvChange = kLoadChange, kStartComponentChange = kLoadChange;
+// Two solvers (Anderson to the level's tolerance, damped relaxation to 0.4 %) are not an item of
+// the issue; measured J_V 2.7 % and M4X 10.5 % apart at rotor model 5 (7.6 % and 13 % at
+// model 4): a regression guard.
+constexpr double kSolverJvChange = 0.04, kSolverComponentChange = 0.14;
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr const char* kLoads[6] = {"f4x", "f4y", "f4z", "m4x", "m4y", "m4z"};
 
@@ -106,8 +111,12 @@ TEST(WakeConvergence, FourMoreUpdatesDoNotMoveTheLoads) {
     const auto& history = detail["forward_flight"]["wake_history"];
     ASSERT_GE(history.size(), 5u) << d.label;
     const auto& converged = history[history.size() - 5];
-    EXPECT_LE(converged["circulation_residual"].get<double>(), kWakeTolerance) << d.label;
-    const bool c2 = d.configuration == 2 && !d.changes.empty();
+    if (detail["forward_flight"]["wake_stop"] == "circulation") {
+      EXPECT_LE(converged["circulation_residual"].get<double>(), kWakeTolerance) << d.label;
+    } else {
+      EXPECT_EQ(detail["forward_flight"]["wake_stop"], "load band") << d.label;
+    }
+    const bool c2 = d.configuration == 2;
     EXPECT_LT(RelativeChange(r.Output("j_v"), converged["j_v"].get<double>()),
               c2 ? kConfig2JvChange : kLoadChange)
         << d.label << " j_v " << r.Output("j_v") << " vs " << converged["j_v"];
@@ -192,7 +201,7 @@ TEST(WakeConvergence, AndersonAndRelaxationAgree) {
   const DesignConfiguration config(1, rotor::BaselineVariant::kTable9_1);
   const RotorSolve s(config, config.Baseline());
   rotor::ForwardFlightOptions anderson = s.fidelity.flight;
-  anderson.wake_circulation_tolerance = 0.004;  // tighter than the level's 1 %
+  anderson.wake_circulation_tolerance = 0.004;  // tighter than the level's 0.5 %
   anderson.wake_updates = 60;
   rotor::ForwardFlightOptions relaxation = anderson;
   relaxation.wake_solver = rotor::FixedPointMethod::kRelaxation;
@@ -208,7 +217,8 @@ TEST(WakeConvergence, AndersonAndRelaxationAgree) {
 
 // (5) The load-stationarity test (fidelity setting wake_load_tolerance, off in the levels): the
 // iteration goes on until the last update moved J_V and every 4/rev load by at most the
-// tolerance. Without it the baseline stops with J_V still moving 1.9 % in its last update.
+// tolerance. (At rotor model 4, 2 sweeps and 1 %, the baseline stopped with J_V still moving
+// 1.9 % in its last update; at model 5 both stops agree.)
 TEST(WakeConvergence, TheLoadTestStopsOnlyWhenTheLastUpdateLeftTheLoadsInPlace) {
   constexpr double kLoadTolerance = 0.01;
   RotorEvaluator e(1, rotor::BaselineVariant::kTable9_1);
@@ -249,6 +259,82 @@ TEST(WakeConvergence, TheLoadTestStopsOnlyWhenTheLastUpdateLeftTheLoadsInPlace) 
   std::printf(
       "circulation test: %zu updates, j_v %.4e; with the load test: %zu updates, j_v %.4e\n",
       ha.size(), a.Output("j_v"), hb.size(), b.Output("j_v"));
+}
+
+Condition Ds() {
+  Condition c;
+  c.name = "ds";
+  c.parameters = {{"advance_ratio", 0.35}, {"flight_path_angle_deg", 0.0}};
+  return c;
+}
+
+// (6) The dynamic-stall condition converges too: before rotor model 5 (2 sweeps, 1 %) the
+// configuration 1 baseline stopped on a dip of a residual bouncing between 0.7 and 3 %, with 4
+// sweeps and 0.5 % it did not converge in 30 updates until the near-reverse-flow stations held
+// their wake circulation.
+TEST(WakeConvergence, AtTheDynamicStallConditionBothBaselinesConverge) {
+  Fidelity f;
+  f.level = "standard";
+  f.settings["extra_wake_updates"] = 4;
+  for (int configuration : {1, 2}) {
+    RotorEvaluator e(configuration, Variant(configuration));
+    const EvaluationResult r = e.Evaluate(e.problem().configuration().Baseline(), Ds(), f);
+    ASSERT_TRUE(r.ok()) << configuration << ": " << r.reason;
+    ASSERT_GT(r.Output("forward_flight_evaluated"), 0.5);
+    const auto history = nlohmann::json::parse(r.detail_json)["forward_flight"]["wake_history"];
+    ASSERT_GE(history.size(), 5u);
+    for (std::size_t k = history.size() - 4; k < history.size(); ++k) {
+      EXPECT_LT(RelativeChange(history[k]["j_v"].get<double>(),
+                               history[history.size() - 5]["j_v"].get<double>()),
+                kDsJvChange)
+          << "configuration " << configuration << " update " << history[k]["update"];
+    }
+    std::printf("configuration %d at DS: updates %.0f j_v %.4e residual %.2e\n", configuration,
+                r.Output("wake_updates"), r.Output("j_v"), r.Output("wake_residual"));
+  }
+}
+
+// (7) The load band: with the circulation test out of reach only the band can stop the fixed
+// point, and when it does the last updates' J_V and 4/rev loads lie within it.
+TEST(WakeConvergence, TheLoadBandStopsOnlyWhenTheLastUpdatesLieWithinIt) {
+  constexpr int kBandUpdates = 6;
+  RotorEvaluator e(1, rotor::BaselineVariant::kTable9_1);
+  Fidelity f;
+  f.level = "standard";
+  f.settings["wake_tolerance"] = 1e-6;  // unreachable
+  EXPECT_NE(ResolveRotorFidelity(f).Canonical().find(",band=0.02/6/0.03"), std::string::npos);
+  const EvaluationResult r = e.Evaluate(e.problem().configuration().Baseline(), Bvi(), f);
+  ASSERT_TRUE(r.ok()) << r.reason;
+  const auto ff = nlohmann::json::parse(r.detail_json)["forward_flight"];
+  EXPECT_EQ(ff["wake_stop"], "load band");
+  const auto& history = ff["wake_history"];
+  ASSERT_GE(history.size(), static_cast<std::size_t>(kBandUpdates));
+  const std::size_t first = history.size() - kBandUpdates;
+  double lo = 1e9, hi = 0.0, sum = 0.0;
+  for (std::size_t k = first; k < history.size(); ++k) {
+    const double jv = history[k]["j_v"].get<double>();
+    lo = std::min(lo, jv);
+    hi = std::max(hi, jv);
+    sum += jv;
+    EXPECT_TRUE(history[k]["full_tolerance"].get<bool>());
+  }
+  EXPECT_LE(hi - lo, kLoadBand * sum / kBandUpdates);
+  for (int group = 0; group < 2; ++group) {
+    double scale = 0.0, worst = 0.0;
+    for (int c = 0; c < 3; ++c) {
+      double l = 1e9, h = 0.0;
+      for (std::size_t k = first; k < history.size(); ++k) {
+        const double v = history[k][kLoads[3 * group + c]].get<double>();
+        l = std::min(l, v);
+        h = std::max(h, v);
+        scale = std::max(scale, v);
+      }
+      worst = std::max(worst, h - l);
+    }
+    EXPECT_LE(worst, kLoadBand * scale) << (group == 0 ? "forces" : "moments");
+  }
+  std::printf("load band stop after %zu updates, j_v %.4e (band %.2f %%)\n", history.size(),
+              r.Output("j_v"), 100.0 * (hi - lo) / (sum / kBandUpdates));
 }
 
 // (4) The failure rule: no silent number when the budget runs out.
