@@ -23,21 +23,28 @@ bool CpuHasAvx() {
   return has;
 }
 
+// (x1·x2 + y1·y2) + z1·z2, four at a time, as SegmentVelocity sums a dot product.
+__attribute__((target("avx"))) inline __m256d Dot(__m256d x1, __m256d y1, __m256d z1, __m256d x2,
+                                                  __m256d y2, __m256d z2) {
+  return _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(x1, x2), _mm256_mul_pd(y1, y2)),
+                       _mm256_mul_pd(z1, z2));
+}
+
 // Four points per instruction. Compiled for AVX without FMA, so every product and sum is rounded
-// as in SegmentVelocity; n is a multiple of 4.
+// as in SegmentVelocity, in its order; n is a multiple of 4.
 __attribute__((target("avx"))) void AddPackedAvx(const double* px_in, const double* py_in,
                                                  const double* pz_in, std::size_t n,
                                                  const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                                 const Eigen::Vector3d& r0_in, double l0sq,
-                                                 double g, const VortexCore& core, double rc,
-                                                 double* vx_out, double* vy_out, double* vz_out) {
+                                                 const SegmentConstants& k, const VortexCore& core,
+                                                 double rc, double* vx_out, double* vy_out,
+                                                 double* vz_out) {
   const bool vatistas = core.model == VortexCoreModel::kVatistas;
   const __m256d ax = _mm256_set1_pd(a.x()), ay = _mm256_set1_pd(a.y()), az = _mm256_set1_pd(a.z());
   const __m256d bx = _mm256_set1_pd(b.x()), by = _mm256_set1_pd(b.y()), bz = _mm256_set1_pd(b.z());
-  const __m256d r0x = _mm256_set1_pd(r0_in.x()), r0y = _mm256_set1_pd(r0_in.y()),
-                r0z = _mm256_set1_pd(r0_in.z());
-  const __m256d l0 = _mm256_set1_pd(l0sq);
-  const __m256d gv = _mm256_set1_pd(g);
+  const __m256d r0x = _mm256_set1_pd(k.r0.x()), r0y = _mm256_set1_pd(k.r0.y()),
+                r0z = _mm256_set1_pd(k.r0.z());
+  const __m256d inv_l0 = _mm256_set1_pd(k.inv_l0sq);
+  const __m256d gv = _mm256_set1_pd(k.gamma_over_l0);
   const __m256d one = _mm256_set1_pd(1.0);
   const __m256d zero = _mm256_setzero_pd();
   // Vatistas n = 2: 1/√(r_c⁴ + h⁴) with r_c⁴ = ((r_c·r_c)·r_c)·r_c; Scully: 1/(r_c² + h²).
@@ -49,27 +56,21 @@ __attribute__((target("avx"))) void AddPackedAvx(const double* px_in, const doub
                   r1z = _mm256_sub_pd(pz, az);
     const __m256d r2x = _mm256_sub_pd(px, bx), r2y = _mm256_sub_pd(py, by),
                   r2z = _mm256_sub_pd(pz, bz);
-    const __m256d l1 = _mm256_sqrt_pd(_mm256_add_pd(
-        _mm256_add_pd(_mm256_mul_pd(r1x, r1x), _mm256_mul_pd(r1y, r1y)), _mm256_mul_pd(r1z, r1z)));
-    const __m256d l2 = _mm256_sqrt_pd(_mm256_add_pd(
-        _mm256_add_pd(_mm256_mul_pd(r2x, r2x), _mm256_mul_pd(r2y, r2y)), _mm256_mul_pd(r2z, r2z)));
+    const __m256d l1 = _mm256_sqrt_pd(Dot(r1x, r1y, r1z, r1x, r1y, r1z));
+    const __m256d l2 = _mm256_sqrt_pd(Dot(r2x, r2y, r2z, r2x, r2y, r2z));
     const __m256d cx = _mm256_sub_pd(_mm256_mul_pd(r1y, r2z), _mm256_mul_pd(r1z, r2y));
     const __m256d cy = _mm256_sub_pd(_mm256_mul_pd(r1z, r2x), _mm256_mul_pd(r1x, r2z));
     const __m256d cz = _mm256_sub_pd(_mm256_mul_pd(r1x, r2y), _mm256_mul_pd(r1y, r2x));
-    const __m256d h2 =
-        _mm256_div_pd(_mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(cx, cx), _mm256_mul_pd(cy, cy)),
-                                    _mm256_mul_pd(cz, cz)),
-                      l0);
-    const __m256d along = _mm256_add_pd(
-        _mm256_add_pd(
-            _mm256_mul_pd(r0x, _mm256_sub_pd(_mm256_div_pd(r1x, l1), _mm256_div_pd(r2x, l2))),
-            _mm256_mul_pd(r0y, _mm256_sub_pd(_mm256_div_pd(r1y, l1), _mm256_div_pd(r2y, l2)))),
-        _mm256_mul_pd(r0z, _mm256_sub_pd(_mm256_div_pd(r1z, l1), _mm256_div_pd(r2z, l2))));
+    const __m256d h2 = _mm256_mul_pd(Dot(cx, cy, cz, cx, cy, cz), inv_l0);
+    const __m256d d1 = Dot(r0x, r0y, r0z, r1x, r1y, r1z);
+    const __m256d d2 = Dot(r0x, r0y, r0z, r2x, r2y, r2z);
+    const __m256d along = _mm256_div_pd(_mm256_sub_pd(_mm256_mul_pd(d1, l2), _mm256_mul_pd(d2, l1)),
+                                        _mm256_mul_pd(l1, l2));
     const __m256d cf =
         vatistas
             ? _mm256_div_pd(one, _mm256_sqrt_pd(_mm256_add_pd(core_term, _mm256_mul_pd(h2, h2))))
             : _mm256_div_pd(one, _mm256_add_pd(core_term, h2));
-    const __m256d factor = _mm256_mul_pd(_mm256_div_pd(_mm256_mul_pd(gv, cf), l0), along);
+    const __m256d factor = _mm256_mul_pd(_mm256_mul_pd(gv, cf), along);
     // A point on an end of the segment gets +0 (SegmentVelocity's guard).
     const __m256d on_end =
         _mm256_or_pd(_mm256_cmp_pd(l1, zero, _CMP_EQ_OQ), _mm256_cmp_pd(l2, zero, _CMP_EQ_OQ));
@@ -108,19 +109,18 @@ void SegmentVelocityBatch::ZeroVelocities() {
 void SegmentVelocityBatch::AddSegment(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                       double gamma, const VortexCore& core, double rc) {
   const std::size_t n = px_.size();
+  const SegmentConstants k = MakeSegmentConstants(a, b, gamma);
 #if defined(__x86_64__)
-  const Eigen::Vector3d r0 = b - a;
-  const double l0sq = r0.squaredNorm();
   // A zero-length segment (SegmentVelocity's zero) goes the scalar way.
-  if (l0sq > 0.0 && HasPackedCoreFactor(core) && CpuHasAvx()) {
-    AddPackedAvx(px_.data(), py_.data(), pz_.data(), n, a, b, r0, l0sq,
-                 gamma / (4.0 * std::numbers::pi), core, rc, vx_.data(), vy_.data(), vz_.data());
+  if (k.l0sq > 0.0 && HasPackedCoreFactor(core) && CpuHasAvx()) {
+    AddPackedAvx(px_.data(), py_.data(), pz_.data(), n, a, b, k, core, rc, vx_.data(), vy_.data(),
+                 vz_.data());
     return;
   }
 #endif
   for (std::size_t i = 0; i < n; ++i) {
     const Eigen::Vector3d v =
-        SegmentVelocity(Eigen::Vector3d(px_[i], py_[i], pz_[i]), a, b, gamma, core, rc);
+        SegmentVelocity(Eigen::Vector3d(px_[i], py_[i], pz_[i]), a, b, k, core, rc);
     vx_[i] += v.x();
     vy_[i] += v.y();
     vz_[i] += v.z();

@@ -56,23 +56,52 @@ inline double CoreSwirlFactor(const VortexCore& core, double r, double rc) {
 // Velocity [m/s] induced at p by the straight segment a→b [m] of circulation gamma [m²/s]
 // (positive by the right-hand rule about a→b): v = Γ/(4π)·(r1×r2)/|r0|²·K(h)/h²·r0·(r1/|r1| −
 // r2/|r2|), r1 = p − a, r2 = p − b, r0 = b − a, h = |r1×r2|/|r0| (Bhagwat & Leishman 2002, Eq. 12).
+// Evaluated with two divisions per point (rotor model 5): r0·(r1/|r1| − r2/|r2|) =
+// ((r0·r1)|r2| − (r0·r2)|r1|) / (|r1||r2|), and 1/|r0|² once per segment (SegmentConstants);
+// SegmentVelocityBatch repeats these operations in this order, bit for bit.
 // Returns zero for a degenerate segment or when p coincides with an end point.
+struct SegmentConstants {
+  Eigen::Vector3d r0;
+  double l0sq = 0.0;
+  double inv_l0sq = 0.0;       // 1/|r0|² [1/m²]
+  double gamma_over_l0 = 0.0;  // Γ/(4π)/|r0|² [1/s]
+};
+
+inline SegmentConstants MakeSegmentConstants(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                             double gamma) {
+  SegmentConstants k;
+  k.r0 = b - a;
+  k.l0sq = k.r0.squaredNorm();
+  if (k.l0sq > 0.0) {
+    k.inv_l0sq = 1.0 / k.l0sq;
+    k.gamma_over_l0 = gamma / (4.0 * std::numbers::pi) * k.inv_l0sq;
+  }
+  return k;
+}
+
 inline Eigen::Vector3d SegmentVelocity(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
-                                       const Eigen::Vector3d& b, double gamma,
+                                       const Eigen::Vector3d& b, const SegmentConstants& k,
                                        const VortexCore& core, double rc) {
   const Eigen::Vector3d r1 = p - a;
   const Eigen::Vector3d r2 = p - b;
-  const Eigen::Vector3d r0 = b - a;
-  const double l1 = r1.norm();
-  const double l2 = r2.norm();
-  const double l0sq = r0.squaredNorm();
-  if (l1 == 0.0 || l2 == 0.0 || l0sq == 0.0) return Eigen::Vector3d::Zero();
-  const Eigen::Vector3d cross = r1.cross(r2);
-  const double h2 = cross.squaredNorm() / l0sq;
-  const double along = r0.dot(r1 / l1 - r2 / l2);
-  const double factor =
-      gamma / (4.0 * std::numbers::pi) * CoreFactorOverH2(core, h2, rc) / l0sq * along;
-  return factor * cross;
+  const double l1 = std::sqrt(r1.x() * r1.x() + r1.y() * r1.y() + r1.z() * r1.z());
+  const double l2 = std::sqrt(r2.x() * r2.x() + r2.y() * r2.y() + r2.z() * r2.z());
+  if (l1 == 0.0 || l2 == 0.0 || k.l0sq == 0.0) return Eigen::Vector3d::Zero();
+  const double cx = r1.y() * r2.z() - r1.z() * r2.y();
+  const double cy = r1.z() * r2.x() - r1.x() * r2.z();
+  const double cz = r1.x() * r2.y() - r1.y() * r2.x();
+  const double h2 = (cx * cx + cy * cy + cz * cz) * k.inv_l0sq;
+  const double d1 = k.r0.x() * r1.x() + k.r0.y() * r1.y() + k.r0.z() * r1.z();
+  const double d2 = k.r0.x() * r2.x() + k.r0.y() * r2.y() + k.r0.z() * r2.z();
+  const double along = (d1 * l2 - d2 * l1) / (l1 * l2);
+  const double factor = k.gamma_over_l0 * CoreFactorOverH2(core, h2, rc) * along;
+  return Eigen::Vector3d(factor * cx, factor * cy, factor * cz);
+}
+
+inline Eigen::Vector3d SegmentVelocity(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                                       const Eigen::Vector3d& b, double gamma,
+                                       const VortexCore& core, double rc) {
+  return SegmentVelocity(p, a, b, MakeSegmentConstants(a, b, gamma), core, rc);
 }
 
 }  // namespace rotorstudy::rotor
