@@ -247,6 +247,14 @@ HhcResult RunHhc(const Plant& plant, const Eigen::VectorXd& u0, const Eigen::Mat
     const Eigen::VectorXd& du = p.du;
     const Eigen::VectorXd& predicted = p.predicted;
     const auto z_next = call(next, fmt::format("update {}", k));
+    if (!z_next && settings.safeguard) {
+      // Rejected like an update that raised J: stay, halve the step, go on.
+      result.failed_updates.push_back({k, next, result.reason});
+      result.ok = true;
+      result.reason.clear();
+      step *= 0.5;
+      continue;
+    }
     if (!z_next) return result;
     const double cost = ControlCost(q, c, *z_next, next);
     const bool accepted = !settings.safeguard || cost <= ControlCost(q, c, z, u);

@@ -32,7 +32,9 @@ struct HhcSettings {
   // the factor back up to α_r. The final input is the last accepted one. A quasi-static linear
   // model overshoots where the controlled quantity is quadratic in u (power near its optimum) or
   // where the wake undoes part of a large step; the seed's plain relaxation (false) then
-  // oscillates.
+  // oscillates. An update whose plant call fails (a re-solve that does not converge) is
+  // rejected the same way — its J is unknown; no history entry, HhcResult::failed_updates says
+  // why — where without the safeguard it ends the run.
   bool safeguard = true;
   // Entries of z whose curvature in u is identified and modelled (the power ratio, quadratic
   // in the input near its optimum): the identification then takes central differences, ±step
@@ -108,11 +110,19 @@ struct HhcProbe {
   double scale = 1.0;
 };
 
+// An update the safeguard rejected because its plant call failed.
+struct HhcFailedUpdate {
+  int update = 0;
+  Eigen::VectorXd u;   // the input whose response failed [deg]
+  std::string reason;  // the plant's
+};
+
 struct HhcResult {
   bool ok = true;
   std::string reason;
   std::vector<HhcUpdate> history;
-  std::vector<HhcProbe> probes;      // in order, after the identification
+  std::vector<HhcFailedUpdate> failed_updates;  // in order; each also halved the step
+  std::vector<HhcProbe> probes;                 // in order, after the identification
   int identification_calls = 0;      // plant calls of the finite differences and the probes
   std::size_t final_index = 0;       // history entry of the final input (the last accepted update)
   Eigen::MatrixXd initial_transfer;  // identified (or given), before any probe or update

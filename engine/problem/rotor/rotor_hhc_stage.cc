@@ -134,6 +134,11 @@ void RecordRun(const control::HhcResult& r, const control::RotorPlant& plant,
       {"ok", r.ok},
       {"reason", r.reason},
       {"updates", updates}};
+  nlohmann::json failed = nlohmann::json::array();
+  for (const control::HhcFailedUpdate& f : r.failed_updates) {
+    failed.push_back({{"update", f.update}, {"u_deg", Values(f.u)}, {"reason", f.reason}});
+  }
+  state.detail["hhc"]["failed_updates"] = failed;
   if (!r.ok && !calls.empty() && !calls.back().ok) {
     // The input whose re-solve ended the run, for the user to try it (eval --flap) and see why.
     const Eigen::VectorXd& u = calls.back().u_deg;

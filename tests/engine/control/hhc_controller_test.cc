@@ -295,13 +295,43 @@ TEST(HhcController, APlantThatFailsEndsTheRunAsDataWithTheReason) {
     if (++calls == 3) return PlantResponse{false, {}, "trim not converged"};
     return PlantResponse{true, p.z0 + p.t * u, ""};
   };
-  const HhcResult run = RunHhc(failing, Eigen::VectorXd::Zero(kInputs), p.q, HhcSettings{}, p.t);
+  HhcSettings plain;
+  plain.safeguard = false;
+  const HhcResult run = RunHhc(failing, Eigen::VectorXd::Zero(kInputs), p.q, plain, p.t);
   EXPECT_FALSE(run.ok);
   EXPECT_EQ(run.reason, "update 2: trim not converged");
   EXPECT_EQ(run.history.size(), 2u);  // the start and update 1
   HhcSettings bad;
   bad.relaxation = 1.5;
   EXPECT_THROW(RunHhc(failing, Eigen::VectorXd::Zero(kInputs), p.q, bad), UsageError);
+}
+
+// With the safeguard a failed update is a rejected one: the controller stays at its input,
+// halves the step, and the next update starts from there; the run goes on and says why.
+TEST(HhcController, TheSafeguardRejectsAnUpdateWhosePlantCallFails) {
+  const Problem p;
+  int calls = 0;
+  const Plant failing = [&](const Eigen::VectorXd& u) {
+    if (++calls == 3) return PlantResponse{false, {}, "wake not converged"};
+    return PlantResponse{true, p.z0 + p.t * u, ""};
+  };
+  HhcSettings settings;
+  settings.updates = 4;
+  const HhcResult run = RunHhc(failing, Eigen::VectorXd::Zero(kInputs), p.q, settings, p.t);
+  ASSERT_TRUE(run.ok) << run.reason;
+  ASSERT_EQ(run.failed_updates.size(), 1u);
+  EXPECT_EQ(run.failed_updates[0].update, 2);
+  EXPECT_EQ(run.failed_updates[0].reason, "update 2: wake not converged");
+  EXPECT_EQ(run.plant_calls, 1 + 4);
+  ASSERT_EQ(run.history.size(), 4u);  // the start and updates 1, 3, 4
+  EXPECT_EQ(run.history[1].update, 1);
+  EXPECT_EQ(run.history[2].update, 3);
+  // Update 3 starts from update 1's input with half its step factor.
+  EXPECT_DOUBLE_EQ(run.history[2].step_factor, 0.5 * run.history[1].step_factor);
+  // The failed input was update 1's input plus the full step: not where update 3 went.
+  EXPECT_GT((run.failed_updates[0].u - run.history[2].u).norm(), 0.0);
+  // On the linear plant every solved update lowers J, so the run still ends below the start.
+  EXPECT_LT(run.history.back().cost, run.history.front().cost);
 }
 
 }  // namespace
