@@ -31,7 +31,8 @@ namespace {
 // 5: standard and high stop on the wake–trim fixed point: 4 relaxation sweeps per update, a
 // 0.5 % circulation tolerance or a 2 % load band over 6 updates, and the near-reverse-flow
 // stations (U_T < 0.2 ΩR) holding their wake circulation (rotor_fidelity.cc; the configuration 1
-// baseline's standard BVI J_V 4.25·10⁻³ → 5.08·10⁻³).
+// baseline's standard BVI J_V 4.25·10⁻³ → 5.08·10⁻³); the Biot–Savart kernel with two divisions
+// per point (vortex_kernels.h; ≤ 6·10⁻⁸ relative).
 constexpr int kRotorModelVersion = 5;
 
 }  // namespace

@@ -119,13 +119,6 @@ struct ForwardFlightOptions {
   // force (moment). The circulation test alone stops many designs while J_V still moves by
   // several per cent per update (docs/physics.md §4.4).
   double wake_load_tolerance = 0.0;
-  // A second way to converge, for conditions whose circulation stays noisy while the loads
-  // settle (at µ = 0.35 the stall and reverse-flow switches keep the RMS residual at 0.7–3 %
-  // with J_V steady to ± 2 %; docs/physics.md §4.4): the last wake_load_band_updates updates
-  // were trimmed to the final tolerances, each left a circulation residual of at most
-  // wake_load_band_residual, and over them J_V spans at most wake_load_band of its mean and
-  // each 4/rev hub force (moment) magnitude at most that fraction of the largest force (moment).
-  // 0 = off. ForwardFlightResult::wake_stop says which test ended the iteration.
   // Stations whose U_T / ΩR = r/R + µ sin ψ is below this keep the circulation the wake
   // carried into the update (the Drees stage's, or the warm start's) and are left out of the
   // residual: at µ = 0.35 the stall and flow-direction switches of the inboard retreating
@@ -134,6 +127,13 @@ struct ForwardFlightOptions {
   // tip's dynamic pressure) the DS baselines converge in 4–7 updates, the BVI ones are unchanged
   // to 0.02 % (docs/physics.md §4.4). 0 = every station follows the trim.
   double wake_hold_below_tangential = 0.0;
+  // A second way to converge, for conditions whose circulation stays noisy while the loads
+  // settle (at µ = 0.35 the stall and reverse-flow switches keep the RMS residual at 0.7–3 %
+  // with J_V steady to ± 2 %; docs/physics.md §4.4): the last wake_load_band_updates updates
+  // were trimmed to the final tolerances, each left a circulation residual of at most
+  // wake_load_band_residual, and over them J_V spans at most wake_load_band of its mean and
+  // each 4/rev hub force (moment) magnitude at most that fraction of the largest force (moment).
+  // 0 = off. ForwardFlightResult::wake_stop says which test ended the iteration.
   double wake_load_band = 0.0;
   int wake_load_band_updates = 6;
   double wake_load_band_residual = 0.03;

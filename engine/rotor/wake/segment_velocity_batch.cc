@@ -44,7 +44,7 @@ __attribute__((target("avx"))) void AddPackedAvx(const double* px_in, const doub
   const __m256d r0x = _mm256_set1_pd(k.r0.x()), r0y = _mm256_set1_pd(k.r0.y()),
                 r0z = _mm256_set1_pd(k.r0.z());
   const __m256d inv_l0 = _mm256_set1_pd(k.inv_l0sq);
-  const __m256d gv = _mm256_set1_pd(k.gamma_over_l0);
+  const __m256d gv = _mm256_set1_pd(k.gamma_over_l0sq);
   const __m256d one = _mm256_set1_pd(1.0);
   const __m256d zero = _mm256_setzero_pd();
   // Vatistas n = 2: 1/√(r_c⁴ + h⁴) with r_c⁴ = ((r_c·r_c)·r_c)·r_c; Scully: 1/(r_c² + h²).

@@ -63,8 +63,8 @@ inline double CoreSwirlFactor(const VortexCore& core, double r, double rc) {
 struct SegmentConstants {
   Eigen::Vector3d r0;
   double l0sq = 0.0;
-  double inv_l0sq = 0.0;       // 1/|r0|² [1/m²]
-  double gamma_over_l0 = 0.0;  // Γ/(4π)/|r0|² [1/s]
+  double inv_l0sq = 0.0;         // 1/|r0|² [1/m²]
+  double gamma_over_l0sq = 0.0;  // Γ/(4π)/|r0|² [1/s]
 };
 
 inline SegmentConstants MakeSegmentConstants(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
@@ -74,7 +74,7 @@ inline SegmentConstants MakeSegmentConstants(const Eigen::Vector3d& a, const Eig
   k.l0sq = k.r0.squaredNorm();
   if (k.l0sq > 0.0) {
     k.inv_l0sq = 1.0 / k.l0sq;
-    k.gamma_over_l0 = gamma / (4.0 * std::numbers::pi) * k.inv_l0sq;
+    k.gamma_over_l0sq = gamma / (4.0 * std::numbers::pi) * k.inv_l0sq;
   }
   return k;
 }
@@ -94,7 +94,7 @@ inline Eigen::Vector3d SegmentVelocity(const Eigen::Vector3d& p, const Eigen::Ve
   const double d1 = k.r0.x() * r1.x() + k.r0.y() * r1.y() + k.r0.z() * r1.z();
   const double d2 = k.r0.x() * r2.x() + k.r0.y() * r2.y() + k.r0.z() * r2.z();
   const double along = (d1 * l2 - d2 * l1) / (l1 * l2);
-  const double factor = k.gamma_over_l0 * CoreFactorOverH2(core, h2, rc) * along;
+  const double factor = k.gamma_over_l0sq * CoreFactorOverH2(core, h2, rc) * along;
   return Eigen::Vector3d(factor * cx, factor * cy, factor * cz);
 }
 
