@@ -113,13 +113,14 @@ HhcResult RunHhc(const Plant& plant, const Eigen::VectorXd& u0, const Eigen::Mat
                                  kInputsPerFlap));
   }
   HhcResult result;
+  // A failed call leaves its reason in `failure`; ended() makes it the run's.
+  std::string failure;
   auto call = [&](const Eigen::VectorXd& u, const std::string& what,
                   const Plant& p = {}) -> std::optional<Eigen::VectorXd> {
     ++result.plant_calls;
     PlantResponse r = p ? p(u) : plant(u);
     if (!r.ok || r.z.size() != q.rows() || !r.z.allFinite()) {
-      result.ok = false;
-      result.reason = fmt::format(
+      failure = fmt::format(
           "{}: {}", what,
           r.ok ? fmt::format("response of {} entries for a {}×{} Q", r.z.size(), q.rows(), q.cols())
                : r.reason);
@@ -127,8 +128,13 @@ HhcResult RunHhc(const Plant& plant, const Eigen::VectorXd& u0, const Eigen::Mat
     }
     return r.z;
   };
+  auto ended = [&]() {
+    result.ok = false;
+    result.reason = failure;
+    return result;
+  };
   const std::optional<Eigen::VectorXd> z_start = call(u0, "the uncontrolled response");
-  if (!z_start) return result;
+  if (!z_start) return ended();
   const double c_start = settings.tune_weight ? 0.0 : settings.weight;
   result.history.push_back({0,
                             u0,
@@ -160,14 +166,14 @@ HhcResult RunHhc(const Plant& plant, const Eigen::VectorXd& u0, const Eigen::Mat
       Eigen::VectorXd u = u0;
       u[i] += s;
       const auto z = call(u, fmt::format("identifying input {}", i), fd);
-      if (!z) return result;
+      if (!z) return ended();
       if (curved.empty()) {
         t.col(i) = (*z - *z_start) / s;
         continue;
       }
       u[i] = u0[i] - s;
       const auto z_minus = call(u, fmt::format("identifying input {} (−step)", i), fd);
-      if (!z_minus) return result;
+      if (!z_minus) return ended();
       t.col(i) = (*z - *z_minus) / (2.0 * s);
       for (std::size_t j = 0; j < curved.size(); ++j) {
         const int k = curved[j];
@@ -223,7 +229,7 @@ HhcResult RunHhc(const Plant& plant, const Eigen::VectorXd& u0, const Eigen::Mat
       const Plan probe = plan(u0, *z_start, settings.relaxation);
       if (probe.du.norm() <= settings.broyden_min_step_deg) break;
       const auto z = call(probe.next, fmt::format("wake probe {}", p + 1));
-      if (!z) return result;
+      if (!z) return ended();
       // The factor κ minimizing ‖dz − κ T du‖_Q over the linear part of the change, then the
       // secant: T exact along du, κ T across it. Bounded, so that a probe lost in the
       // fixed point's scatter cannot flip or blow up T.
@@ -247,15 +253,13 @@ HhcResult RunHhc(const Plant& plant, const Eigen::VectorXd& u0, const Eigen::Mat
     const Eigen::VectorXd& du = p.du;
     const Eigen::VectorXd& predicted = p.predicted;
     const auto z_next = call(next, fmt::format("update {}", k));
-    if (!z_next && settings.safeguard) {
+    if (!z_next && !settings.safeguard) return ended();
+    if (!z_next) {
       // Rejected like an update that raised J: stay, halve the step, go on.
-      result.failed_updates.push_back({k, next, result.reason});
-      result.ok = true;
-      result.reason.clear();
+      result.failed_updates.push_back({k, next, failure});
       step *= 0.5;
       continue;
     }
-    if (!z_next) return result;
     const double cost = ControlCost(q, c, *z_next, next);
     const bool accepted = !settings.safeguard || cost <= ControlCost(q, c, z, u);
     if (settings.broyden && du.norm() > settings.broyden_min_step_deg) {

@@ -7,8 +7,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <numbers>
+#include <span>
 
 #include "engine/core/constants.h"
 #include "engine/core/errors.h"
@@ -38,39 +40,36 @@ bool LoadsStationary(const WakeUpdateRecord& before, const WakeUpdateRecord& aft
          group(after.vibratory_nd.moment_magnitude, before.vibratory_nd.moment_magnitude);
 }
 
+// 4/rev load c of a record: the force magnitudes (c = 0–2), then the moment magnitudes (3–5).
+double LoadComponent(const WakeUpdateRecord& w, int c) {
+  return c < 3 ? w.vibratory_nd.force_magnitude[c] : w.vibratory_nd.moment_magnitude[c - 3];
+}
+
 // ForwardFlightOptions::wake_load_band over the last wake_load_band_updates records of history.
 bool LoadBandMet(const std::vector<WakeUpdateRecord>& history, const ForwardFlightOptions& o) {
   const int k = o.wake_load_band_updates;
   if (o.wake_load_band <= 0.0 || k < 2 || static_cast<int>(history.size()) < k) return false;
-  const auto first = history.end() - k;
-  double j_min = first->j_v, j_max = first->j_v, j_sum = 0.0;
-  std::array<double, 6> lo{}, hi{};
-  double force_scale = 0.0, moment_scale = 0.0;
-  for (int c = 0; c < 3; ++c) {
-    lo[c] = hi[c] = first->vibratory_nd.force_magnitude[c];
-    lo[c + 3] = hi[c + 3] = first->vibratory_nd.moment_magnitude[c];
-  }
-  for (auto it = first; it != history.end(); ++it) {
-    if (!it->full_tolerance || !(it->circulation_residual <= o.wake_load_band_residual)) {
-      return false;
-    }
-    j_min = std::min(j_min, it->j_v);
-    j_max = std::max(j_max, it->j_v);
-    j_sum += it->j_v;
-    for (int c = 0; c < 3; ++c) {
-      const double f = it->vibratory_nd.force_magnitude[c];
-      const double m = it->vibratory_nd.moment_magnitude[c];
-      lo[c] = std::min(lo[c], f);
-      hi[c] = std::max(hi[c], f);
-      lo[c + 3] = std::min(lo[c + 3], m);
-      hi[c + 3] = std::max(hi[c + 3], m);
-      force_scale = std::max(force_scale, f);
-      moment_scale = std::max(moment_scale, m);
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  double j_min = kInf, j_max = -kInf, j_sum = 0.0;
+  std::array<double, 6> lo, hi;
+  lo.fill(kInf);
+  hi.fill(-kInf);
+  std::array<double, 2> scale{};  // the largest force, the largest moment
+  for (const WakeUpdateRecord& w : std::span(history).last(static_cast<std::size_t>(k))) {
+    if (!w.full_tolerance || !(w.circulation_residual <= o.wake_load_band_residual)) return false;
+    j_min = std::min(j_min, w.j_v);
+    j_max = std::max(j_max, w.j_v);
+    j_sum += w.j_v;
+    for (int c = 0; c < 6; ++c) {
+      const double v = LoadComponent(w, c);
+      lo[c] = std::min(lo[c], v);
+      hi[c] = std::max(hi[c], v);
+      scale[c / 3] = std::max(scale[c / 3], v);
     }
   }
   if (!(j_max - j_min <= o.wake_load_band * j_sum / k)) return false;
   for (int c = 0; c < 6; ++c) {
-    if (!(hi[c] - lo[c] <= o.wake_load_band * (c < 3 ? force_scale : moment_scale))) return false;
+    if (!(hi[c] - lo[c] <= o.wake_load_band * scale[c / 3])) return false;
   }
   return true;
 }

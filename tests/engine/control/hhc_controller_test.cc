@@ -288,13 +288,17 @@ TEST(HhcController, AWakeProbeCorrectsAnIdentificationModelOfTheWrongGain) {
   EXPECT_LT((predicted - 2.0 * actual).norm(), 1e-9 * actual.norm());
 }
 
-TEST(HhcController, APlantThatFailsEndsTheRunAsDataWithTheReason) {
-  const Problem p;
-  int calls = 0;
-  const Plant failing = [&](const Eigen::VectorXd& u) {
-    if (++calls == 3) return PlantResponse{false, {}, "trim not converged"};
+// The linear plant of p whose third call (update 2 with T given) fails with `reason`.
+Plant FailingAtThirdCall(const Problem& p, const std::string& reason) {
+  return [&p, reason, calls = 0](const Eigen::VectorXd& u) mutable {
+    if (++calls == 3) return PlantResponse{false, {}, reason};
     return PlantResponse{true, p.z0 + p.t * u, ""};
   };
+}
+
+TEST(HhcController, APlantThatFailsEndsTheRunAsDataWithTheReason) {
+  const Problem p;
+  const Plant failing = FailingAtThirdCall(p, "trim not converged");
   HhcSettings plain;
   plain.safeguard = false;
   const HhcResult run = RunHhc(failing, Eigen::VectorXd::Zero(kInputs), p.q, plain, p.t);
@@ -310,11 +314,7 @@ TEST(HhcController, APlantThatFailsEndsTheRunAsDataWithTheReason) {
 // halves the step, and the next update starts from there; the run goes on and says why.
 TEST(HhcController, TheSafeguardRejectsAnUpdateWhosePlantCallFails) {
   const Problem p;
-  int calls = 0;
-  const Plant failing = [&](const Eigen::VectorXd& u) {
-    if (++calls == 3) return PlantResponse{false, {}, "wake not converged"};
-    return PlantResponse{true, p.z0 + p.t * u, ""};
-  };
+  const Plant failing = FailingAtThirdCall(p, "wake not converged");
   HhcSettings settings;
   settings.updates = 4;
   const HhcResult run = RunHhc(failing, Eigen::VectorXd::Zero(kInputs), p.q, settings, p.t);

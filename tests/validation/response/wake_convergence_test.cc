@@ -55,12 +55,15 @@ constexpr double kSolverJvChange = 0.04, kSolverComponentChange = 0.14;
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr const char* kLoads[6] = {"f4x", "f4y", "f4z", "m4x", "m4y", "m4z"};
 
-Condition Bvi() {
+Condition FlightCondition(const std::string& name, double advance_ratio, double path_deg) {
   Condition c;
-  c.name = "bvi";
-  c.parameters = {{"advance_ratio", 0.15}, {"flight_path_angle_deg", 6.5}};
+  c.name = name;
+  c.parameters = {{"advance_ratio", advance_ratio}, {"flight_path_angle_deg", path_deg}};
   return c;
 }
+
+Condition Bvi() { return FlightCondition("bvi", 0.15, 6.5); }
+Condition Ds() { return FlightCondition("ds", 0.35, 0.0); }
 
 rotor::BaselineVariant Variant(int configuration) {
   return configuration == 1 ? rotor::BaselineVariant::kTable9_1 : rotor::BaselineVariant::kTable8_1;
@@ -261,14 +264,8 @@ TEST(WakeConvergence, TheLoadTestStopsOnlyWhenTheLastUpdateLeftTheLoadsInPlace) 
       ha.size(), a.Output("j_v"), hb.size(), b.Output("j_v"));
 }
 
-Condition Ds() {
-  Condition c;
-  c.name = "ds";
-  c.parameters = {{"advance_ratio", 0.35}, {"flight_path_angle_deg", 0.0}};
-  return c;
-}
-
-// (6) The dynamic-stall condition converges too: before rotor model 5 (2 sweeps, 1 %) the
+// (6) The dynamic-stall condition converges too (the reference, as in (1), is the solution
+// continued: the fixed point's definition). Before rotor model 5 (2 sweeps, 1 %) the
 // configuration 1 baseline stopped on a dip of a residual bouncing between 0.7 and 3 %, with 4
 // sweeps and 0.5 % it did not converge in 30 updates until the near-reverse-flow stations held
 // their wake circulation.
