@@ -107,7 +107,14 @@ bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 // for every core model, including the degenerate cases: a point on an end of a segment, a point on
 // the filament axis, a zero-length segment, and −0 sums. A regression guard of the batching (the
 // physics of the kernel is tested above).
-TEST(SegmentVelocityBatch, SumsAreBitIdenticalToSummingSegmentVelocity) {
+// Every packed loop this CPU runs is checked (the AVX-512 one where the CPU has it, AVX, and
+// the scalar fallback).
+class SegmentVelocityBatchKernels : public ::testing::TestWithParam<PackedKernel> {};
+
+TEST_P(SegmentVelocityBatchKernels, SumsAreBitIdenticalToSummingSegmentVelocity) {
+  if (static_cast<int>(GetParam()) > static_cast<int>(SegmentVelocityBatch::Widest())) {
+    GTEST_SKIP() << "this CPU does not run the packed loop " << static_cast<int>(GetParam());
+  }
   std::mt19937_64 rng(20261218);
   std::uniform_real_distribution<double> coord(-2.0, 2.0);
   auto random_point = [&] { return Eigen::Vector3d(coord(rng), coord(rng), coord(rng)); };
@@ -129,7 +136,7 @@ TEST(SegmentVelocityBatch, SumsAreBitIdenticalToSummingSegmentVelocity) {
     segments.push_back({points[8], points[8], 2.0, 0.02});        // zero length
     const Eigen::Vector3d mid = 0.5 * (segments[0].a + segments[0].b);
     points[10] = mid;  // on the axis of segment 0
-    SegmentVelocityBatch batch;
+    SegmentVelocityBatch batch(GetParam());
     batch.SetPoints(points);
     std::vector<Eigen::Vector3d> scalar(points.size(), Eigen::Vector3d::Zero());
     for (const Seg& s : segments) {
@@ -148,11 +155,15 @@ TEST(SegmentVelocityBatch, SumsAreBitIdenticalToSummingSegmentVelocity) {
     }
   }
   // A sum of −0 stays −0 only if nothing is added: the zero-length segment adds +0 in both.
-  SegmentVelocityBatch batch;
+  SegmentVelocityBatch batch(GetParam());
   batch.SetPoints({Eigen::Vector3d(1, 0, 0)});
   batch.AddSegment({0, 0, 0}, {0, 0, 0}, 1.0, kVatistas2, 0.1);
   EXPECT_TRUE(SameBits(batch.Velocity(0).x(), 0.0));
 }
+
+INSTANTIATE_TEST_SUITE_P(PackedLoops, SegmentVelocityBatchKernels,
+                         ::testing::Values(PackedKernel::kScalar, PackedKernel::kAvx,
+                                           PackedKernel::kAvx512));
 
 }  // namespace
 }  // namespace rotorstudy::rotor
