@@ -163,6 +163,20 @@ TEST(RotorEvaluator, TrimSolverIsPartOfTheFidelityOnlyAwayFromItsDefault) {
       << kinsol.Canonical();
 }
 
+// The near wake's step count (an experiment of docs/physics.md §4.4) names itself only away from
+// the levels' 4, and a count longer than the wake is an input error.
+TEST(RotorEvaluator, NearWakeStepsArePartOfTheFidelityOnlyAwayFromTheLevels) {
+  const std::string plain = ResolveRotorFidelity(Fidelity{"standard", {}}).Canonical();
+  EXPECT_EQ(ResolveRotorFidelity(Fidelity{"standard", {{"wake_near_steps", 4.0}}}).Canonical(),
+            plain);
+  EXPECT_EQ(plain.find(",nw="), std::string::npos) << plain;
+  const RotorFidelity two = ResolveRotorFidelity(Fidelity{"standard", {{"wake_near_steps", 2.0}}});
+  EXPECT_EQ(two.flight.wake.near_wake_steps, 2);
+  EXPECT_NE(two.Canonical().find(",nw=2"), std::string::npos) << two.Canonical();
+  EXPECT_THROW(ResolveRotorFidelity(Fidelity{"standard", {{"wake_near_steps", 500.0}}}),
+               InputError);
+}
+
 // The time integrator (issue 12) likewise: CVODE and its tolerances name themselves, RK4 (the
 // default) leaves the canonical text as it was whatever the CVODE tolerances say, and an unknown
 // method is an input error.
