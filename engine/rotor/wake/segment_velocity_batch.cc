@@ -86,14 +86,15 @@ __attribute__((target("avx"))) void AddPackedAvx(const double* px_in, const doub
   }
 }
 
-// GCC 12's _mm512_sqrt_pd starts from _mm512_undefined_pd(), which -Wmaybe-uninitialized reports
-// under the optimize attribute (a false positive: every lane is written).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 bool CpuHasAvx512() {
   static const bool has = __builtin_cpu_supports("avx512f");
   return has;
 }
+
+// GCC 12's _mm512_sqrt_pd starts from _mm512_undefined_pd(), which -Wmaybe-uninitialized reports
+// under the optimize attribute (a false positive: every lane is written).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 
 // (x1·x2 + y1·y2) + z1·z2, eight at a time.
 __attribute__((target("avx512f"), optimize("fp-contract=off"))) inline __m512d Dot8(
