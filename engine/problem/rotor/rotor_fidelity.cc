@@ -127,6 +127,7 @@ constexpr FidelitySettingRow kFidelitySettings[] = {
     {"wake_revolutions", [](double v, auto&, auto& f) { f.wake.wake_revolutions = v; }},
     {"wake_free_revolutions", [](double v, auto&, auto& f) { f.wake.free_wake_revolutions = v; }},
     {"wake_near_steps", [](double v, auto&, auto& f) { f.wake.near_wake_steps = Rounded(v); }},
+    {"wake_free_near_tip", [](double v, auto&, auto& f) { f.wake.free_near_wake_tip = v >= 0.5; }},
     {"wake_updates", [](double v, auto&, auto& f) { f.wake_updates = Rounded(v); }},
     {"relaxation_sweeps", [](double v, auto&, auto& f) { f.relaxation_sweeps = Rounded(v); }},
     {"max_iterations", [](double v, auto&, auto& f) { f.max_iterations = Rounded(v); }},
@@ -199,7 +200,7 @@ std::string RotorFidelity::Canonical() const {
       "inflow={},wake_step={},wake_revs={},updates={},sweeps={},core={},growth={},relax={},dual={}/"
       "{},"
       "gw={},gtol={},fp={}/{}/{},extra={},tol={},{},iters={},path={},free={},dcore={},gavg={},"
-      "bound={}{}{}{}{}{}{})",
+      "bound={}{}{}{}{}{}{}{})",
       level, static_cast<int>(m.attached_flow), m.dynamic_stall ? 1 : 0, m.prandtl_glauert ? 1 : 0,
       FormatExact(m.lift_curve_slope), FormatExact(m.profile_drag), m.num_strips,
       FormatExact(m.root_cutout), static_cast<int>(m.spacing), FormatExact(f.azimuth_step_deg),
@@ -232,6 +233,7 @@ std::string RotorFidelity::Canonical() const {
       f.wake.near_wake_steps == rotor::WakeSettings{}.near_wake_steps
           ? std::string()
           : fmt::format(",nw={}", f.wake.near_wake_steps),
+      f.wake.free_near_wake_tip ? std::string(",nwtip=1") : std::string(),
       // RK4 ignores the CVODE tolerances: they name themselves only with CVODE.
       f.integration.method == rotor::TimeIntegratorMethod::kRk4
           ? std::string()

@@ -164,7 +164,8 @@ TEST(RotorEvaluator, TrimSolverIsPartOfTheFidelityOnlyAwayFromItsDefault) {
 }
 
 // The near wake's step count (an experiment of docs/physics.md §4.4) names itself only away from
-// the levels' 4, and a count longer than the wake is an input error.
+// the levels' 4, and a count longer than the wake is an input error; the free near-wake tip
+// names itself only when on.
 TEST(RotorEvaluator, NearWakeStepsArePartOfTheFidelityOnlyAwayFromTheLevels) {
   const std::string plain = ResolveRotorFidelity(Fidelity{"standard", {}}).Canonical();
   EXPECT_EQ(ResolveRotorFidelity(Fidelity{"standard", {{"wake_near_steps", 4.0}}}).Canonical(),
@@ -175,6 +176,13 @@ TEST(RotorEvaluator, NearWakeStepsArePartOfTheFidelityOnlyAwayFromTheLevels) {
   EXPECT_NE(two.Canonical().find(",nw=2"), std::string::npos) << two.Canonical();
   EXPECT_THROW(ResolveRotorFidelity(Fidelity{"standard", {{"wake_near_steps", 500.0}}}),
                InputError);
+  // The free near-wake tip (docs/physics.md §2.9) likewise.
+  EXPECT_EQ(ResolveRotorFidelity(Fidelity{"standard", {{"wake_free_near_tip", 0.0}}}).Canonical(),
+            plain);
+  const RotorFidelity tip =
+      ResolveRotorFidelity(Fidelity{"standard", {{"wake_free_near_tip", 1.0}}});
+  EXPECT_TRUE(tip.flight.wake.free_near_wake_tip);
+  EXPECT_NE(tip.Canonical().find(",nwtip=1"), std::string::npos) << tip.Canonical();
 }
 
 // The time integrator (issue 12) likewise: CVODE and its tolerances name themselves, RK4 (the
