@@ -144,8 +144,8 @@ __attribute__((target("avx512f"), optimize("fp-contract=off"))) void AddPackedAv
     const __m512d factor = _mm512_mul_pd(_mm512_mul_pd(gv, cf), along);
     // A point on an end of the segment gets +0 (SegmentVelocity's guard): add only where
     // neither distance is zero.
-    const __mmask8 off_ends = _mm512_cmp_pd_mask(l1, zero, _CMP_NEQ_UQ) &
-                              _mm512_cmp_pd_mask(l2, zero, _CMP_NEQ_UQ);
+    const __mmask8 off_ends =
+        _mm512_cmp_pd_mask(l1, zero, _CMP_NEQ_UQ) & _mm512_cmp_pd_mask(l2, zero, _CMP_NEQ_UQ);
     const __m512d ux = _mm512_maskz_mov_pd(off_ends, _mm512_mul_pd(factor, cx));
     const __m512d uy = _mm512_maskz_mov_pd(off_ends, _mm512_mul_pd(factor, cy));
     const __m512d uz = _mm512_maskz_mov_pd(off_ends, _mm512_mul_pd(factor, cz));
@@ -168,8 +168,8 @@ PackedKernel SegmentVelocityBatch::Widest() {
 }
 
 SegmentVelocityBatch::SegmentVelocityBatch(PackedKernel limit)
-    : kernel_(static_cast<PackedKernel>(std::min(static_cast<int>(limit),
-                                                 static_cast<int>(Widest())))) {}
+    : kernel_(static_cast<PackedKernel>(
+          std::min(static_cast<int>(limit), static_cast<int>(Widest())))) {}
 
 void SegmentVelocityBatch::SetPoints(const std::vector<Eigen::Vector3d>& points) {
   size_ = static_cast<int>(points.size());
