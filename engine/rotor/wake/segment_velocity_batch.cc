@@ -105,7 +105,10 @@ __attribute__((target("avx512f"), optimize("fp-contract=off"))) inline __m512d D
 
 // AddPackedAvx eight points per instruction: AVX-512F has fused multiply-add, so contraction is
 // switched off for these functions (fp-contract=off) to keep SegmentVelocity's roundings; n is a
-// multiple of 8.
+// multiple of 8. Written out beside the AVX loop rather than shared: GCC compiles a template
+// body for one target only, and one loop in GCC's vector extension inlined into both targets
+// ran the standard evaluation 12 % slower than the AVX intrinsics (3.11 against 2.77 s);
+// validation_vortex_kernels holds every loop to SegmentVelocity bit for bit.
 __attribute__((target("avx512f"), optimize("fp-contract=off"))) void AddPackedAvx512(
     const double* px_in, const double* py_in, const double* pz_in, std::size_t n,
     const Eigen::Vector3d& a, const Eigen::Vector3d& b, const SegmentConstants& k,
